@@ -1,0 +1,54 @@
+"""guideride: lateral steering dynamics and ride quality of automatically
+steered guideway vehicles.
+
+Implements the model of Smith & Tsao, *A Lateral Steering Dynamics Model for
+the Dallas/Fort Worth AIRTRANS* (UT Austin CATS RR-41, 1976), with the
+corrections of its errata, and goes beyond it.
+
+Quick start::
+
+    import guideride as gr
+    p = gr.airtrans()
+    model = gr.linearize(p, dof=6)
+    print(gr.modes(model))
+"""
+
+from .elements import ElementLaw, LinearLaw, linear_laws
+from .errors import (
+    GuiderideError,
+    ModelError,
+    ParameterError,
+    ParameterFileError,
+    UnitError,
+    UnstableSystemError,
+)
+from .model import LinearModel, NonlinearModel, linearize, w_star, x_star
+from .modes import Modes, modes
+from .nondim import (
+    NondimensionalGroups,
+    from_nondimensional,
+    nondimensional,
+    nondimensional_matrices,
+)
+from .parameters import (
+    PRESETS,
+    VehicleParameters,
+    airtrans,
+    dumps_toml,
+    load_parameters,
+    loads_parameters,
+    preset,
+)
+
+__version__ = "0.1.0"
+
+__all__ = [
+    "ElementLaw", "LinearLaw", "linear_laws",
+    "GuiderideError", "ModelError", "ParameterError", "ParameterFileError", "UnitError",
+    "UnstableSystemError",
+    "LinearModel", "NonlinearModel", "linearize", "w_star", "x_star",
+    "Modes", "modes",
+    "NondimensionalGroups", "from_nondimensional", "nondimensional", "nondimensional_matrices",
+    "PRESETS", "VehicleParameters", "airtrans", "dumps_toml", "load_parameters",
+    "loads_parameters", "preset",
+]

@@ -1,0 +1,181 @@
+"""Shared CLI plumbing: vehicle options, output writers, error handling."""
+
+from __future__ import annotations
+
+import csv
+import functools
+import io
+import json
+import math
+import os
+import sys
+import tempfile
+from pathlib import Path
+
+import click
+import numpy as np
+
+from ..errors import GuiderideError
+from ..parameters import resolve
+from ..units import to_si
+
+
+class BadInput(click.ClickException):
+    """Bad input from the command line: exit status 2."""
+
+    exit_code = 2
+
+
+def vehicle_options(f):
+    """Add the options every analysis command shares."""
+    opts = [
+        click.option("--params", "params_file", type=click.Path(dir_okay=False),
+                     help="TOML parameter file."),
+        click.option("--preset", "preset_name", default=None,
+                     help="Named parameter set (default airtrans)."),
+        click.option("--speed", default=None,
+                     help="Forward speed V, e.g. '25 ft/s' (bare number: m/s)."),
+        click.option("--ell", default=None,
+                     help="Passenger position ahead of the yaw axis, e.g. '48 in' (bare: m)."),
+        click.option("--dof", type=click.Choice(["6", "4"]), default="6", show_default=True,
+                     help="6-DOF model or 4-DOF (rigid steering links)."),
+    ]
+    for o in reversed(opts):
+        f = o(f)
+    return f
+
+
+def output_options(f):
+    f = click.option("--csv", "csv_file", type=click.Path(dir_okay=False), default=None,
+                     help="Write a CSV file.")(f)
+    f = click.option("--json", "as_json", is_flag=True, help="Print JSON on stdout.")(f)
+    return f
+
+
+def resolve_vehicle(params_file=None, preset_name=None, speed=None, ell=None):
+    """The parameter set of the shared options (file, else preset, then overrides)."""
+    if params_file is not None and preset_name is not None:
+        raise BadInput("--params and --preset: give one or the other, not both")
+    overrides = {}
+    if speed is not None:
+        overrides["V"] = _number_or_text(speed)
+    if ell is not None:
+        overrides["ell"] = _number_or_text(ell)
+    return resolve(params_file=params_file, preset_name=preset_name, **overrides)
+
+
+def _number_or_text(text):
+    try:
+        return float(text)
+    except (TypeError, ValueError):
+        return text
+
+
+def quantity(name: str, text, dimension: str) -> float:
+    """Parse a CLI quantity (bare number: SI) into SI."""
+    return to_si(name, _number_or_text(text), dimension)
+
+
+def _clean(obj):
+    """Make numpy scalars/arrays JSON-serialisable; refuse NaN/inf."""
+    if isinstance(obj, dict):
+        return {str(k): _clean(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_clean(v) for v in obj]
+    if isinstance(obj, np.ndarray):
+        return _clean(obj.tolist())
+    if isinstance(obj, (np.floating, float)):
+        v = float(obj)
+        if not math.isfinite(v):
+            raise GuiderideError(f"internal error: non-finite number {v} in output")
+        return v
+    if isinstance(obj, np.integer):
+        return int(obj)
+    if isinstance(obj, np.bool_):
+        return bool(obj)
+    return obj
+
+
+def dumps_json(obj) -> str:
+    return json.dumps(_clean(obj), indent=2)
+
+
+def echo_json(obj) -> None:
+    click.echo(dumps_json(obj))
+
+
+def atomic_write(path, data: str | bytes) -> Path:
+    """Write a file atomically: to a temporary file beside it, then rename."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    mode = "wb" if isinstance(data, bytes) else "w"
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    try:
+        with os.fdopen(fd, mode, **({} if mode == "wb" else {"encoding": "utf-8",
+                                                              "newline": ""})) as fh:
+            fh.write(data)
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+    return path
+
+
+def write_csv(path, header: list[str], rows) -> Path:
+    """Write rows to a CSV file atomically."""
+    buf = io.StringIO()
+    w = csv.writer(buf, lineterminator="\n")
+    w.writerow(header)
+    for row in rows:
+        w.writerow([repr(float(x)) if isinstance(x, (float, np.floating)) else x
+                    for x in row])
+    return atomic_write(path, buf.getvalue())
+
+
+def warn(msg: str) -> None:
+    click.echo(f"warning: {msg}", err=True)
+
+
+def run_main(group, argv=None) -> int:
+    """Run the click group with the project's exit-status contract."""
+    try:
+        group.main(args=argv, prog_name="guideride", standalone_mode=False)
+    except click.exceptions.Abort:
+        click.echo("guideride: aborted", err=True)
+        return 1
+    except click.exceptions.Exit as exc:
+        return int(exc.exit_code or 0)
+    except click.ClickException as exc:
+        # usage errors (exit 2) and BadInput
+        click.echo(f"guideride: error: {exc.format_message()}", err=True)
+        return 2 if exc.exit_code == 2 else exc.exit_code
+    except (GuiderideError, ValueError, TypeError) as exc:
+        if isinstance(exc, GuiderideError) or type(exc).__module__.startswith("guideride"):
+            click.echo(f"guideride: error: {exc}", err=True)
+            return 2
+        click.echo(f"guideride: failed: {type(exc).__name__}: {exc}", err=True)
+        return 1
+    except KeyboardInterrupt:
+        click.echo("guideride: interrupted", err=True)
+        return 1
+    except BrokenPipeError:  # pragma: no cover
+        return 1
+    except Exception as exc:  # noqa: BLE001 - the contract: exit 1 with a message
+        click.echo(f"guideride: failed: {type(exc).__name__}: {exc}", err=True)
+        return 1
+    return 0
+
+
+def shared(f):
+    """Decorator: vehicle options + output options."""
+    return output_options(vehicle_options(f))
+
+
+__all__ = ["BadInput", "vehicle_options", "output_options", "shared", "resolve_vehicle",
+           "quantity", "echo_json", "dumps_json", "atomic_write", "write_csv", "warn",
+           "run_main"]
+
+_ = (functools, sys)

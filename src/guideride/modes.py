@@ -1,0 +1,254 @@
+"""Undamped and damped modes (report eq. 36 and the text above Table 7).
+
+Undamped modes are the eigenpairs of the dynamical matrix ``D = M^-1 K``
+(eq. 36), ``C = 0``. K is not symmetric in this model, so no orthogonal
+eigenbasis is assumed: the eigenvectors are the true (right) eigenvectors of
+D. Shapes are reported in the normalised variables of Table 2 as ERRATA
+reads it (X/x*, theta r/(n x*), psi d2/x*), scaled so that the component of
+largest magnitude is +1 (on a tie within 1e-6, the first in state order).
+
+Damped modes are the eigenvalues of A (eq. 21): for each complex pair the
+damped frequency |Im lambda| and the damping ratio |Re lambda| / |lambda|.
+Real eigenvalues are reported as rates.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from .model import LinearModel, w_star
+
+#: Two frequencies closer than this (relative) are flagged as a near pair.
+NEAR_PAIR_RTOL = 0.01
+
+
+@dataclass(frozen=True)
+class UndampedMode:
+    """One undamped mode.
+
+    Attributes
+    ----------
+    mode : int
+        1-based index in ascending frequency.
+    kind : str
+        ``"oscillatory"`` (w^2 > 0), or ``"real"`` (a divergent static mode,
+        w^2 <= 0 or complex eigenvalue of D).
+    frequency_hz : float
+        Undamped natural frequency [Hz] (NaN-free: 0 for real modes).
+    omega_bar : float
+        Non-dimensional frequency w / w* [-].
+    rate_1_s : float
+        For real modes, sqrt(-w^2) [1/s]; else 0.
+    shape : dict
+        Normalised mode shape keyed by coordinate name [-].
+    near : tuple of int
+        Modes whose frequency lies within 1 % of this one.
+    """
+
+    mode: int
+    kind: str
+    frequency_hz: float
+    omega_bar: float
+    rate_1_s: float
+    shape: dict
+    near: tuple = ()
+
+    def to_dict(self) -> dict:
+        d = {"mode": self.mode, "kind": self.kind}
+        if self.kind == "oscillatory":
+            d.update(frequency_hz=self.frequency_hz, omega_bar=self.omega_bar)
+        else:
+            d.update(rate_1_s=self.rate_1_s)
+        d["shape"] = dict(self.shape)
+        if self.near:
+            d["near"] = list(self.near)
+        return d
+
+
+@dataclass(frozen=True)
+class DampedMode:
+    """One damped mode (a complex pair of eigenvalues of A, or a real one).
+
+    Attributes
+    ----------
+    mode : int
+    kind : str
+        ``"oscillatory"`` or ``"real"``.
+    frequency_hz : float
+        Damped natural frequency |Im lambda| / 2 pi [Hz].
+    omega_bar : float
+        |Im lambda| / w* [-].
+    damping_ratio : float
+        |Re lambda| / |lambda| [-].
+    rate_1_s : float
+        For a real eigenvalue, lambda itself [1/s] (negative is decaying).
+    eigenvalue : complex
+        The eigenvalue with Im >= 0 [1/s].
+    """
+
+    mode: int
+    kind: str
+    frequency_hz: float
+    omega_bar: float
+    damping_ratio: float
+    rate_1_s: float
+    eigenvalue: complex
+
+    def to_dict(self) -> dict:
+        d = {"mode": self.mode, "kind": self.kind}
+        if self.kind == "oscillatory":
+            d.update(frequency_hz=self.frequency_hz, omega_bar=self.omega_bar,
+                     damping_ratio=self.damping_ratio)
+        else:
+            d.update(rate_1_s=self.rate_1_s)
+        return d
+
+
+def normalize_shape(v: np.ndarray, tie_tol: float = 1e-6) -> np.ndarray:
+    """Scale a (real) shape so that its largest-magnitude component is +1;
+    on a tie within ``tie_tol`` the first such component is +1."""
+    v = np.asarray(v, dtype=float)
+    mag = np.abs(v)
+    top = mag.max()
+    if top == 0:
+        return v
+    i = int(np.argmax(mag >= top * (1 - tie_tol)))
+    return v / v[i]
+
+
+@dataclass(frozen=True)
+class Modes:
+    """Undamped and damped modes of a linear model.
+
+    Use :meth:`table` for a readable table like the report's Tables 5-7,
+    :meth:`to_dict` for JSON, :meth:`plot` for a bar chart of the shapes.
+    """
+
+    undamped: tuple[UndampedMode, ...]
+    damped: tuple[DampedMode, ...]
+    dof: int
+    coordinate_names: tuple[str, ...]
+    w_star: float
+    shapes: np.ndarray  # (n, n_modes) normalised, columns
+
+    def to_dict(self) -> dict:
+        return {"dof": self.dof, "undamped": [m.to_dict() for m in self.undamped],
+                "damped": [m.to_dict() for m in self.damped]}
+
+    def near_pairs(self) -> list[tuple[int, int]]:
+        """Pairs of undamped modes (1-based) within 1 % in frequency."""
+        out = []
+        for m in self.undamped:
+            out += [(m.mode, j) for j in m.near if j > m.mode]
+        return out
+
+    def table(self) -> str:
+        """The modes as text (Tables 5/6 and 7 layout)."""
+        names = self.coordinate_names
+        lines = [f"{self.dof}-DOF model, w* = {self.w_star:.4g} rad/s", "",
+                 "Undamped natural frequencies and normalised mode shapes (eq. 36)"]
+        head = f"{'mode':>4} {'w_bar':>8} {'f [Hz]':>8} " + " ".join(f"{n:>8}" for n in names)
+        lines += [head, "-" * len(head)]
+        for m in self.undamped:
+            if m.kind == "oscillatory":
+                freq = f"{m.omega_bar:8.4f} {m.frequency_hz:8.3f}"
+            else:
+                freq = f"{'real':>8} {m.rate_1_s:8.3f}"
+            shp = " ".join(f"{m.shape[n]:8.3f}" for n in names)
+            lines.append(f"{m.mode:4d} {freq} {shp}")
+        for a, b in self.near_pairs():
+            lines.append(f"  note: modes {a} and {b} lie within 1 % in frequency; any "
+                         "combination of their shapes is (nearly) a mode: compare as a subspace")
+        lines += ["", "Damped natural frequencies and damping ratios (eigenvalues of A)"]
+        head = f"{'mode':>4} {'w_d_bar':>8} {'f_d [Hz]':>9} {'zeta':>8}"
+        lines += [head, "-" * len(head)]
+        for m in self.damped:
+            if m.kind == "oscillatory":
+                lines.append(f"{m.mode:4d} {m.omega_bar:8.4f} {m.frequency_hz:9.3f} "
+                             f"{m.damping_ratio:8.4f}")
+            else:
+                lines.append(f"{m.mode:4d} {'real':>8} {'rate':>9} {m.rate_1_s:8.4f} 1/s")
+        return "\n".join(lines)
+
+    def __str__(self) -> str:
+        return self.table()
+
+    def plot(self, ax=None):
+        """Bar chart of the normalised undamped shapes; returns the Axes."""
+        import matplotlib.pyplot as plt
+
+        if ax is None:
+            _, ax = plt.subplots(figsize=(8, 4))
+        names = self.coordinate_names
+        n = len(self.undamped)
+        width = 0.8 / max(n, 1)
+        x = np.arange(len(names))
+        for k, m in enumerate(self.undamped):
+            label = (f"mode {m.mode}: {m.frequency_hz:.2f} Hz" if m.kind == "oscillatory"
+                     else f"mode {m.mode}: real")
+            ax.bar(x + k * width, [m.shape[s] for s in names], width, label=label)
+        ax.set_xticks(x + 0.4 - width / 2, names)
+        ax.set_ylabel("normalised amplitude [-]")
+        ax.axhline(0, color="k", lw=0.5)
+        ax.legend(fontsize="small")
+        ax.set_title(f"Undamped mode shapes, {self.dof}-DOF")
+        return ax
+
+
+def modes(model: LinearModel) -> Modes:
+    """Undamped (eq. 36) and damped (eigenvalues of A) modes of a model.
+
+    Parameters
+    ----------
+    model : LinearModel
+        From :func:`guideride.linearize`.
+
+    Returns
+    -------
+    Modes
+        Sorted by frequency (real modes last).
+    """
+    ws = w_star(model.params)
+    names = model.coordinate_names
+    S = model.normalization()
+    D = np.linalg.solve(model.M, model.K)
+    ev, vec = np.linalg.eig(D)
+    entries = []
+    for lam, v in zip(ev, vec.T, strict=True):
+        # shapes of an oscillatory mode of a real D are real up to a phase
+        vn = S * v
+        vn = (vn * np.exp(-1j * np.angle(vn[np.argmax(np.abs(vn))]))).real
+        if abs(lam.imag) <= 1e-9 * abs(lam) and lam.real > 0:
+            w = float(np.sqrt(lam.real))
+            entries.append(("oscillatory", w, 0.0, normalize_shape(vn)))
+        else:
+            entries.append(("real", 0.0, float(np.sqrt(abs(lam))), normalize_shape(vn)))
+    entries.sort(key=lambda e: (e[0] != "oscillatory", e[1], e[2]))
+    freqs = [e[1] for e in entries]
+    undamped = []
+    for i, (kind, w, rate, shp) in enumerate(entries):
+        near = tuple(j + 1 for j, wj in enumerate(freqs)
+                     if j != i and kind == "oscillatory" and wj > 0
+                     and abs(wj - w) <= NEAR_PAIR_RTOL * max(w, wj))
+        undamped.append(UndampedMode(
+            mode=i + 1, kind=kind, frequency_hz=w / (2 * np.pi), omega_bar=w / ws,
+            rate_1_s=rate, shape={n: float(s) for n, s in zip(names, shp, strict=True)},
+            near=near))
+    lam = np.linalg.eigvals(model.A)
+    pairs = sorted([x for x in lam if x.imag > 0], key=lambda x: x.imag)
+    reals = sorted([x for x in lam if x.imag == 0 or abs(x.imag) <= 1e-12 * abs(x)],
+                   key=lambda x: x.real)
+    damped = []
+    for x in pairs:
+        damped.append(DampedMode(
+            mode=len(damped) + 1, kind="oscillatory", frequency_hz=x.imag / (2 * np.pi),
+            omega_bar=x.imag / ws, damping_ratio=abs(x.real) / abs(x), rate_1_s=0.0,
+            eigenvalue=complex(x)))
+    for x in reals:
+        damped.append(DampedMode(
+            mode=len(damped) + 1, kind="real", frequency_hz=0.0, omega_bar=0.0,
+            damping_ratio=1.0, rate_1_s=float(x.real), eigenvalue=complex(x.real)))
+    shapes = np.array([[m.shape[n] for n in names] for m in undamped]).T
+    return Modes(tuple(undamped), tuple(damped), model.dof, tuple(names), ws, shapes)

@@ -1,0 +1,184 @@
+"""The non-dimensional form (report Tables 2-4, eqs. 25-27, Appendix B.2/C.3).
+
+Reference scales: x* = m_f g / k1 [m] (Table 2), w* = sqrt(k1/m_f) [rad/s]
+and the half wheelbase d2 [m]. The twelve groups of Table 3 assume a
+front-rear symmetric vehicle (m_r = m_f, r1 = r2 = r, n_f = n_r = n); asking
+for them for another vehicle is an error.
+
+The non-dimensional matrices are *computed* from the dimensional ones
+(never typed): with ``z = S^-1 q`` (Table 2 as ERRATA reads it), time
+``tau = w* t`` and a row scaling ``R`` of the equations,
+``M_bar = R M S^-1 w*^2``, ``C_bar = R C S^-1 w*``, ``K_bar = R K S^-1`` and
+``G_bar = R G x*``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from .errors import ModelError, ParameterError
+from .model import LinearModel, w_star, x_star
+from .parameters import G_STANDARD, VehicleParameters
+
+#: The twelve groups of Table 3, in its order, with their definitions.
+GROUPS = {
+    "K3": "k3 / k1",
+    "K4": "k4 / k1",
+    "d1": "d1 / d2",
+    "r": "r / d2",
+    "n": "n",
+    "I_w": "I_w / (r^2 m_f)",
+    "I": "I / (r^2 m_f)",
+    "B_w": "b_w / (r^2 m_f w*)",
+    "M": "M / m_f",
+    "C": "c d2 / (r^2 m_f w*^2)",
+    "C_t": "c_t / (r^2 m_f w*^2)",
+    "V": "V / (d2 w*)",
+}
+
+
+@dataclass(frozen=True)
+class NondimensionalGroups:
+    """The twelve independent non-dimensional parameters (Table 3) [-],
+    with the normalisation factors x* [m] and w* [rad/s] (Table 4)."""
+
+    K3: float
+    K4: float
+    d1: float
+    r: float
+    n: float
+    I_w: float
+    I: float  # noqa: E741
+    B_w: float
+    M: float
+    C: float
+    C_t: float
+    V: float
+    x_star_m: float
+    w_star_rad_s: float
+
+    def to_dict(self) -> dict[str, float]:
+        return {k: getattr(self, k) for k in (*GROUPS, "x_star_m", "w_star_rad_s")}
+
+    def groups(self) -> dict[str, float]:
+        return {k: getattr(self, k) for k in GROUPS}
+
+    def replace(self, **changes) -> NondimensionalGroups:
+        unknown = set(changes) - set(GROUPS)
+        if unknown:
+            raise ParameterError(sorted(unknown)[0],
+                                 f"not a non-dimensional group; allowed: {', '.join(GROUPS)}")
+        d = self.to_dict()
+        d.update({k: float(v) for k, v in changes.items()})
+        return NondimensionalGroups(**d)
+
+
+def _require_symmetric(p: VehicleParameters) -> None:
+    for a, b in (("m_r", "m_f"), ("r2", "r1"), ("n_r", "n_f")):
+        va, vb = getattr(p, a), getattr(p, b)
+        if not math.isclose(va, vb, rel_tol=1e-9):
+            raise ModelError(
+                f"the non-dimensional groups (Table 3) assume m_r = m_f, r1 = r2 and "
+                f"n_f = n_r; this vehicle has {a} = {va:g} and {b} = {vb:g} (SI). Use the "
+                "dimensional model for an asymmetric vehicle."
+            )
+
+
+def nondimensional(params: VehicleParameters) -> NondimensionalGroups:
+    """The twelve groups of Table 3 for a front-rear symmetric vehicle.
+
+    Raises
+    ------
+    ModelError
+        If m_r != m_f, r1 != r2 or n_f != n_r.
+    """
+    p = params
+    _require_symmetric(p)
+    ws = w_star(p)
+    r = p.r1
+    base = r * r * p.m_f
+    return NondimensionalGroups(
+        K3=p.k3 / p.k1, K4=p.k4 / p.k1, d1=p.d1 / p.d2, r=r / p.d2, n=p.n_f,
+        I_w=p.I_w / base, I=p.I / base, B_w=p.b_w / (base * ws), M=p.M / p.m_f,
+        C=p.c * p.d2 / (base * ws * ws), C_t=p.c_t / (base * ws * ws), V=p.V / (p.d2 * ws),
+        x_star_m=x_star(p), w_star_rad_s=ws,
+    )
+
+
+def from_nondimensional(groups: NondimensionalGroups | dict, *, m_f: float, k1: float,
+                        d2: float, ell: float = 0.0, k2: float = 0.0,
+                        name: str = "custom") -> VehicleParameters:
+    """Dimensional parameters from the twelve groups and the reference scales.
+
+    Parameters
+    ----------
+    groups : NondimensionalGroups or dict
+        The groups of Table 3 (a dict needs all twelve keys).
+    m_f : float
+        Guidebar mass [kg] (m_r = m_f).
+    k1 : float
+        Guidewheel spring stiffness [N/m].
+    d2 : float
+        Half wheelbase [m].
+    ell : float
+        Passenger position [m] (not a group).
+    k2 : float
+        Guidebar stop stiffness in the linear range [N/m] (0 in the report).
+    """
+    g = groups.groups() if isinstance(groups, NondimensionalGroups) else dict(groups)
+    missing = [k for k in GROUPS if k not in g]
+    if missing:
+        raise ParameterError(missing[0], "missing non-dimensional group")
+    ws = math.sqrt(k1 / m_f)
+    r = g["r"] * d2
+    base = r * r * m_f
+    return VehicleParameters(
+        M=g["M"] * m_f, I=g["I"] * base, m_f=m_f, m_r=m_f, I_w=g["I_w"] * base,
+        d1=g["d1"] * d2, d2=d2, r1=r, r2=r, n_f=g["n"], n_r=g["n"], k1=k1, k2=k2,
+        k3=g["K3"] * k1, k4=g["K4"] * k1, c=g["C"] * base * ws * ws / d2,
+        c_t=g["C_t"] * base * ws * ws, b_w=g["B_w"] * base * ws, V=g["V"] * d2 * ws,
+        ell=ell, name=name,
+    )
+
+
+@dataclass(frozen=True)
+class NondimensionalMatrices:
+    """M_bar, C_bar, K_bar, G_bar of eq. (25) (6-DOF) or eq. (32) (4-DOF) [-]."""
+
+    M: np.ndarray
+    C: np.ndarray
+    K: np.ndarray
+    G: np.ndarray
+    dof: int
+
+
+def nondimensional_matrices(model: LinearModel) -> NondimensionalMatrices:
+    """The non-dimensional matrices, computed from the dimensional model.
+
+    Row scalings ``R`` are those that give Appendix B.2's / C.3's mass
+    matrices their printed form (unit guidebar mass, I_w-bar, M-bar, I-bar):
+    6-DOF rows (1), (2), (5): 1/(k1 x*); rows (3), (4): 1/(k1 x* r n);
+    row (6): d2/(r^2 k1 x*). 4-DOF rows (C.4)-(C.6): 1/(k1 x*);
+    row (C.7): 1/(k1 x* d2).
+    """
+    p = model.params
+    _require_symmetric(p)
+    xs, ws = x_star(p), w_star(p)
+    S = model.normalization()
+    Sinv = np.diag(1.0 / S)
+    r, n = p.r1, p.n_f
+    unit = 1.0 / (p.k1 * xs)
+    if model.dof == 6:
+        R = np.diag([unit, unit, unit / (r * n), unit / (r * n), unit, unit * p.d2 / r**2])
+    else:
+        R = np.diag([unit, unit, unit, unit / p.d2])
+    return NondimensionalMatrices(
+        M=R @ model.M @ Sinv * ws**2, C=R @ model.C @ Sinv * ws, K=R @ model.K @ Sinv,
+        G=R @ model.G * xs, dof=model.dof)
+
+
+__all__ = ["GROUPS", "NondimensionalGroups", "nondimensional", "from_nondimensional",
+           "nondimensional_matrices", "NondimensionalMatrices", "G_STANDARD"]

@@ -1,0 +1,423 @@
+"""Vehicle parameters: a validated, immutable set in SI, presets, TOML files.
+
+Conventions (used throughout the package)
+-----------------------------------------
+* Lateral displacements X (``x_f``, ``x_r``, ``x_m``) are positive to the
+  vehicle's **left**, looking forward. Yaw ``psi`` is positive nose-left
+  (counter-clockwise seen from above). With these, the report's kinematics
+  hold as printed: the body point a distance ``a`` ahead of the yaw axis
+  moves ``x_m + a psi`` (eq. A.4 ff.), the front tyres' lateral velocity is
+  ``x_m' + d2 psi'`` and the rear's ``x_m' - d2 psi'`` (eqs. A.12-A.13).
+* Steer angles ``theta_f``, ``theta_r`` are positive in the sense in which
+  the report's slip angle ``alpha = theta - (x_m' +/- d2 psi')/V`` (eq. 4,
+  A.12) is positive, i.e. a positive steer makes the tyre force
+  ``C[alpha]`` push the body to the left (eq. 5).
+* Wall inputs ``u1``, ``u2`` (left, right front guidewheel) and ``u3``,
+  ``u4`` (left, right rear) are the lateral displacements of the wall
+  surfaces, **positive to the left for both walls**. A lateral shift of the
+  whole guideway is ``u1 = u2``; a narrowing of the channel is ``u1 = -u2``.
+  :func:`guideride.profiles.from_into_channel` converts a surveyed
+  "into the channel" profile to this convention.
+
+All values are SI inside: kg, m, s, N, rad. At the boundary a bare number is
+SI and a string is parsed with pint (see :mod:`guideride.units`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import difflib
+import math
+import os
+import tomllib
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from .errors import ParameterError, ParameterFileError
+from .units import format_si, to_si
+
+G_STANDARD = 9.80665
+"""Standard gravity [m/s^2], used to turn the report's lbf weights into masses."""
+
+_LBF = 4.4482216152605  # [N] per lbf
+_IN = 0.0254  # [m] per inch
+_FT = 0.3048  # [m] per foot
+_DEG = math.pi / 180.0  # [rad] per degree
+_LBF_S2_PER_IN = _LBF / _IN  # [kg] per lbf s^2/in
+_LBF_IN_S2 = _LBF * _IN  # [kg m^2] per lbf in s^2
+
+
+@dataclass(frozen=True)
+class _Spec:
+    dimension: str
+    rule: str  # "positive", "nonnegative", "any"
+    doc: str
+
+
+#: The keys of the ``[vehicle]`` table, in the order of Table 1 plus b_w, V, ell.
+VEHICLE_KEYS: dict[str, _Spec] = {
+    "M": _Spec("mass", "positive", "vehicle mass incl. wheel assemblies [kg]"),
+    "I": _Spec("inertia", "positive", "vehicle yaw inertia incl. wheel assemblies [kg m^2]"),
+    "m_f": _Spec("mass", "positive", "front guidebar mass [kg]"),
+    "m_r": _Spec("mass", "positive", "rear guidebar mass [kg]"),
+    "I_w": _Spec("inertia", "positive", "wheel assembly steering inertia [kg m^2]"),
+    "d1": _Spec("length", "positive", "half distance between guidebars [m]"),
+    "d2": _Spec("length", "positive", "half wheelbase [m]"),
+    "r1": _Spec("length", "positive", "steering link radius [m]"),
+    "r2": _Spec("length", "positive", "funk spring coupling radius [m]"),
+    "n_f": _Spec("dimensionless", "positive", "front steering lever ratio [-]"),
+    "n_r": _Spec("dimensionless", "positive", "rear steering lever ratio [-]"),
+    "k1": _Spec("stiffness", "positive", "guidewheel spring stiffness [N/m]"),
+    "k2": _Spec("stiffness", "nonnegative", "guidebar stop stiffness in the linear range [N/m]"),
+    "k3": _Spec("stiffness", "positive", "steering link stiffness [N/m]"),
+    "k4": _Spec("stiffness", "nonnegative", "funk spring stiffness [N/m]"),
+    "c": _Spec("force_per_angle", "positive", "cornering coefficient per wheel assembly [N/rad]"),
+    "c_t": _Spec(
+        "torque_per_angle", "nonnegative", "aligning torque coefficient per assembly [N m/rad]"
+    ),
+    "b_w": _Spec("damping_per_angle", "nonnegative", "steering damping [N m s/rad]"),
+    "V": _Spec("speed", "positive", "forward speed [m/s]"),
+    "ell": _Spec("length", "any", "passenger position ahead of the yaw axis [m]"),
+}
+
+
+def _check(name: str, value: float) -> float:
+    spec = VEHICLE_KEYS[name]
+    if not isinstance(value, (int, float)) or isinstance(value, bool):
+        raise ParameterError(name, f"must be a number in SI, got {value!r}")
+    value = float(value)
+    if not math.isfinite(value):
+        raise ParameterError(name, f"must be finite, got {value!r}")
+    if spec.rule == "positive" and not value > 0:
+        raise ParameterError(name, f"must be > 0, got {value!r}")
+    if spec.rule == "nonnegative" and not value >= 0:
+        raise ParameterError(name, f"must be >= 0, got {value!r}")
+    return value
+
+
+@dataclass(frozen=True)
+class VehicleParameters:
+    """The linear system parameters of a guideway vehicle (report Table 1), in SI.
+
+    Immutable and validated on construction. Use :meth:`replace` (or
+    :func:`dataclasses.replace`) for a modified copy; it accepts strings with
+    units.
+
+    Parameters
+    ----------
+    M : float
+        Vehicle mass, including the wheel assemblies [kg].
+    I : float
+        Vehicle yaw moment of inertia, including wheel assemblies [kg m^2].
+    m_f, m_r : float
+        Front and rear guidebar masses [kg].
+    I_w : float
+        Wheel assembly moment of inertia about its steering axis [kg m^2].
+    d1 : float
+        Half the distance between the guidebars (guidewheels) [m].
+    d2 : float
+        Half the wheelbase [m].
+    r1 : float
+        Steering link coupling radius [m].
+    r2 : float
+        Funk spring coupling radius [m].
+    n_f, n_r : float
+        Front and rear steering lever ratios [-].
+    k1 : float
+        Guidewheel spring stiffness, per guidewheel [N/m].
+    k2 : float
+        Guidebar stop stiffness in the linear range (0 inside the free band) [N/m].
+    k3 : float
+        Steering link stiffness [N/m].
+    k4 : float
+        Funk spring stiffness [N/m] (enters as ``r2**2 k4``).
+    c : float
+        Tyre cornering coefficient per wheel assembly (two tyres) [N/rad].
+    c_t : float
+        Tyre aligning torque coefficient per wheel assembly [N m/rad].
+    b_w : float
+        Steering assembly viscous damping [N m s/rad].
+    V : float
+        Forward speed [m/s].
+    ell : float
+        Passenger position ahead of the yaw axis [m] (eq. 15).
+    name : str
+        A label (the preset's name, or ``"custom"``).
+    """
+
+    M: float
+    I: float  # noqa: E741
+    m_f: float
+    m_r: float
+    I_w: float
+    d1: float
+    d2: float
+    r1: float
+    r2: float
+    n_f: float
+    n_r: float
+    k1: float
+    k2: float
+    k3: float
+    k4: float
+    c: float
+    c_t: float
+    b_w: float
+    V: float
+    ell: float
+    name: str = field(default="custom", compare=False)
+
+    def __post_init__(self):
+        for key in VEHICLE_KEYS:
+            object.__setattr__(self, key, _check(key, getattr(self, key)))
+
+    # -- construction -------------------------------------------------
+    @classmethod
+    def from_mapping(cls, values: dict[str, Any], *, name: str = "custom",
+                     base: VehicleParameters | None = None) -> VehicleParameters:
+        """Build from a mapping of keys to numbers (SI) or unit strings.
+
+        Parameters
+        ----------
+        values : dict
+            Keys of :data:`VEHICLE_KEYS`; values are SI numbers or strings
+            with units (``"400 lbf/in"``).
+        name : str
+            Label of the result.
+        base : VehicleParameters, optional
+            Keys missing from ``values`` come from ``base``. Without a base
+            every key is required.
+
+        Raises
+        ------
+        ParameterError
+            Unknown key (with a suggestion), missing key, wrong dimension,
+            value out of range.
+        """
+        unknown = [k for k in values if k not in VEHICLE_KEYS]
+        if unknown:
+            k = unknown[0]
+            close = difflib.get_close_matches(k, list(VEHICLE_KEYS), n=1)
+            hint = f"; did you mean '{close[0]}'?" if close else ""
+            raise ParameterError(
+                k, f"unknown vehicle parameter{hint} Allowed: {', '.join(VEHICLE_KEYS)}"
+            )
+        out = {}
+        for key, spec in VEHICLE_KEYS.items():
+            if key in values:
+                out[key] = _check(key, to_si(key, values[key], spec.dimension))
+            elif base is not None:
+                out[key] = getattr(base, key)
+            else:
+                raise ParameterError(
+                    key, "missing; with preset = \"none\" every vehicle key is required"
+                )
+        return cls(**out, name=name)
+
+    def replace(self, **changes) -> VehicleParameters:
+        """A copy with some parameters changed (numbers in SI or unit strings)."""
+        return VehicleParameters.from_mapping(changes, name=self.name, base=self)
+
+    def to_dict(self) -> dict[str, float]:
+        """The parameters as a dict of SI floats."""
+        return {k: getattr(self, k) for k in VEHICLE_KEYS}
+
+    @property
+    def symmetric(self) -> bool:
+        """True when front and rear are alike (m_r = m_f, r1 = r2, n_f = n_r)."""
+        return (
+            math.isclose(self.m_f, self.m_r, rel_tol=1e-12)
+            and math.isclose(self.r1, self.r2, rel_tol=1e-12)
+            and math.isclose(self.n_f, self.n_r, rel_tol=1e-12)
+        )
+
+    @property
+    def tau(self) -> float:
+        """Front-to-rear guidewheel delay ``2 d1 / V`` [s] (eqs. 43-46, ERRATA)."""
+        return 2.0 * self.d1 / self.V
+
+    def to_toml(self) -> str:
+        """The set as a parameter file (``preset = "none"``, SI with units)."""
+        return dumps_toml(self)
+
+
+# ----------------------------------------------------------------------
+# Presets
+def airtrans() -> VehicleParameters:
+    """The Dallas/Fort Worth AIRTRANS vehicle (report Table 1), with ERRATA.
+
+    Values are those of Table 1, converted to SI, with these resolutions
+    (``shared/seed/ERRATA.md``):
+
+    * ``c`` = 2 x 600 lbf/deg and ``c_t`` = 2 x 2000 in lbf/deg: Table 1 is
+      per tyre; the model's C, C_t act on an assembly of two tyres (text after
+      eq. A.15). Only these reproduce Table 4 (C-bar 228) and Table 5.
+    * ``k4`` = 300 lbf/in, not Table 1's 400: Table 4's K4-bar = 0.75 with
+      r2 = 8 in; it fits Table 5 better.
+    * ``b_w`` backed out of Table 4's B_w-bar = 0.814 = b_w / (r^2 m_f w*),
+      i.e. b_w = 0.814 r^2 sqrt(k1 m_f) (about 1197 in lbf s/rad).
+    * ``m_f = m_r`` = 510 lbf / g: the printed "510 lbf" are weights.
+    * ``M`` = 37.5 lbf s^2/in (Table 1); g = 9.80665 m/s^2.
+    * ``V`` = 25 ft/s (full speed), ``ell`` = 48 in (Figure 5).
+    """
+    m_f = 510.0 * _LBF / G_STANDARD
+    k1 = 400.0 * _LBF / _IN
+    r = 8.0 * _IN
+    b_w = 0.814 * r * r * math.sqrt(k1 * m_f)
+    return VehicleParameters(
+        M=37.5 * _LBF_S2_PER_IN,
+        I=197_700.0 * _LBF_IN_S2,
+        m_f=m_f,
+        m_r=m_f,
+        I_w=323.0 * _LBF_IN_S2,
+        d1=108.0 * _IN,
+        d2=85.0 * _IN,
+        r1=r,
+        r2=r,
+        n_f=0.35,
+        n_r=0.35,
+        k1=k1,
+        k2=0.0,
+        k3=40_000.0 * _LBF / _IN,
+        k4=300.0 * _LBF / _IN,
+        c=2 * 600.0 * _LBF / _DEG,
+        c_t=2 * 2000.0 * _LBF * _IN / _DEG,
+        b_w=b_w,
+        V=25.0 * _FT,
+        ell=48.0 * _IN,
+        name="airtrans",
+    )
+
+
+PRESETS = {"airtrans": airtrans}
+"""Named parameter sets: name -> factory returning :class:`VehicleParameters`."""
+
+
+def preset(name: str) -> VehicleParameters:
+    """A named parameter set (see :data:`PRESETS`)."""
+    try:
+        return PRESETS[name]()
+    except KeyError:
+        close = difflib.get_close_matches(str(name), list(PRESETS), n=1)
+        hint = f"; did you mean '{close[0]}'?" if close else ""
+        raise ParameterError(
+            "preset", f"unknown preset {name!r}{hint} Allowed: {', '.join(PRESETS)}, none"
+        ) from None
+
+
+# ----------------------------------------------------------------------
+# TOML
+#: Tables a parameter file may have beyond ``[vehicle]``. Other modules
+#: register a parser here: name -> callable(dict) -> object, and a writer.
+EXTRA_TABLES: dict[str, Any] = {}
+
+
+def load_parameters(path: str | os.PathLike) -> VehicleParameters:
+    """Read a TOML parameter file.
+
+    The file has an optional top-level ``preset = "airtrans"`` (the default)
+    or ``"none"``, and a ``[vehicle]`` table whose keys are those of
+    :data:`VEHICLE_KEYS`; values are SI numbers or strings with units.
+    Keys not given come from the preset; with ``preset = "none"`` all are
+    required.
+
+    Raises
+    ------
+    ParameterFileError
+        The file is missing or not valid TOML, or has unknown tables/keys.
+    ParameterError
+        A value is missing, of the wrong dimension or out of range.
+    """
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ParameterFileError(f"cannot read parameter file {str(p)!r}: {exc.strerror}") from None
+    return loads_parameters(text, source=str(p))
+
+
+def loads_parameters(text: str, *, source: str = "<string>") -> VehicleParameters:
+    """Parse the text of a TOML parameter file (see :func:`load_parameters`)."""
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as exc:
+        raise ParameterFileError(f"{source}: not valid TOML ({exc})") from None
+    preset_name = data.pop("preset", "airtrans")
+    if not isinstance(preset_name, str):
+        raise ParameterError("preset", f"must be a string, got {preset_name!r}")
+    base = None if preset_name == "none" else preset(preset_name)
+    vehicle = data.pop("vehicle", {})
+    if not isinstance(vehicle, dict):
+        raise ParameterFileError(f"{source}: 'vehicle' must be a table [vehicle]")
+    extras = {}
+    for key, value in data.items():
+        if key in EXTRA_TABLES:
+            extras[key] = value
+            continue
+        allowed = ["preset", "vehicle", *EXTRA_TABLES]
+        close = difflib.get_close_matches(key, allowed, n=1)
+        hint = f"; did you mean '{close[0]}'?" if close else ""
+        raise ParameterFileError(
+            f"{source}: unknown table or key {key!r}{hint} Allowed: {', '.join(allowed)}"
+        )
+    params = VehicleParameters.from_mapping(
+        vehicle, name=preset_name if base is not None and not vehicle else "custom", base=base
+    )
+    for key, value in extras.items():
+        params = EXTRA_TABLES[key].apply(params, value, base_preset=preset_name)
+    return params
+
+
+def dumps_toml(params: VehicleParameters) -> str:
+    """Write a parameter set as TOML, ``preset = "none"``, SI with units.
+
+    Every float is written with ``repr`` so that reading the text back gives
+    the identical set.
+    """
+    lines = [
+        "# guideride parameter file (SI units). Read with guideride.load_parameters().",
+        'preset = "none"',
+        "",
+        "[vehicle]",
+    ]
+    for key, spec in VEHICLE_KEYS.items():
+        v = format_si(getattr(params, key), spec.dimension)
+        lines.append(f"{key} = {v!r}" if isinstance(v, float) else f'{key} = "{v}"')
+    for _name, table in EXTRA_TABLES.items():
+        lines.extend(["", *table.dump(params)])
+    return "\n".join(lines) + "\n"
+
+
+def resolve(params: VehicleParameters | None = None, *, preset_name: str | None = None,
+            params_file: str | os.PathLike | None = None, **overrides) -> VehicleParameters:
+    """Resolve a parameter set the way every CLI command does.
+
+    Precedence: ``params`` object, else ``params_file``, else ``preset_name``
+    (default ``"airtrans"``); then ``overrides`` (e.g. ``V="30 ft/s"``).
+    """
+    if params is None:
+        if params_file is not None:
+            params = load_parameters(params_file)
+        else:
+            params = preset(preset_name or "airtrans")
+    overrides = {k: v for k, v in overrides.items() if v is not None}
+    if overrides:
+        params = params.replace(**overrides)
+    return params
+
+
+__all__ = [
+    "G_STANDARD",
+    "VEHICLE_KEYS",
+    "VehicleParameters",
+    "airtrans",
+    "PRESETS",
+    "preset",
+    "load_parameters",
+    "loads_parameters",
+    "dumps_toml",
+    "resolve",
+]
+
+_ = dataclasses  # re-exported helpers may use dataclasses.replace
