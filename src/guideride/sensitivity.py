@@ -1,0 +1,559 @@
+"""Parameter studies: the report's sensitivity study (Table 8, Figures 13-19) and sweeps.
+
+The report varies seven of the twelve non-dimensional groups of Table 3 one
+at a time (K4-bar, r-bar, n, B_w-bar, C-bar, C_t-bar, V-bar) to a low and a
+high value, holding the others at nominal, and compares the normalised output
+spectra ``P_y / (A V)`` for the input ``P_u = A V / f^2`` (eq. 49) at the
+vehicle centre (ell = 0), 6-DOF. It concludes that the steering gain (r-bar
+and n) and the speed V-bar dominate, that K4-bar, C-bar and C_t-bar matter
+little and B_w-bar hardly at all.
+
+:func:`table8_study` repeats it in the non-dimensional form: the nominal
+groups are the airtrans preset's *computed* groups (C_t-bar = 8.95, not the
+printed 8.86), a varied vehicle is built back with
+:func:`guideride.from_nondimensional` at the preset's m_f, k1 and d2, and the
+low/high values are read from the package's table of printed values. Each
+case gets two effect metrics, both over the model's valid band 0.5-8 Hz:
+
+``rms_ratio``
+    RMS lateral acceleration of the case over that of the nominal vehicle
+    [-], at a fixed roughness constant A (so a faster vehicle also sees more
+    input, ``A V / f^2``). For V-bar it is also given in the normalised form
+    (``rms_ratio_normalized``: the RMS of ``P_y / (A V)``, as Figure 19
+    plots it). For the other groups V is fixed and the two are equal.
+``db_change``
+    Mean absolute change of the log spectrum [dB]:
+    ``mean |10 log10(P_case / P_nominal)|`` over the frequency points in the
+    band. The default grid is log-spaced, so this is an average over log f.
+    It is computed on the normalised spectra (the quantity the report's
+    figures show); ``db_change_fixed_A`` is the same at fixed A.
+
+A group's *effect* under a metric is the larger of its low and high cases:
+for ``rms_ratio`` the larger deviation factor ``max(ratio, 1/ratio)``
+(a halving and a doubling count alike), for ``db_change`` the larger mean
+change. Groups are ranked by effect, largest first. The rankings are
+computed every time, never written in; :meth:`SensitivityResult.comparison`
+sets them beside the report's conclusion and says where they disagree.
+
+The general form, :func:`sweep`, takes any group of Table 3 or any
+dimensional parameter (:data:`guideride.parameters.VEHICLE_KEYS`), any lists
+of values, a one-at-a-time (``"oat"``) or full-grid (``"grid"``) design and
+any analysis: ``"modes"``, ``"G"`` (|G| of eq. 46), ``"spectrum"`` (PSD, its
+normalised form, RMS and Wd-weighted RMS), ``"rms"`` or ``"rms_wd"``. It
+returns an :class:`xarray.Dataset` over the parameters (x frequency), which
+:func:`to_netcdf` saves. The frequency-domain numbers come from
+:mod:`guideride.frequency` and :mod:`guideride.spectra`; this module only
+organises the cases.
+"""
+
+from __future__ import annotations
+
+import itertools
+import json
+import math
+import os
+import sys
+import tempfile
+import time
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass
+from functools import cache
+from importlib import resources
+from pathlib import Path
+
+import numpy as np
+
+from .errors import ParameterError
+from .model import linearize
+from .modes import modes as compute_modes
+from .nondim import GROUPS, from_nondimensional, nondimensional
+from .parameters import VEHICLE_KEYS, VehicleParameters, airtrans
+from .units import to_si
+
+#: The seven groups of the report's study, in Table 8's order.
+TABLE8_GROUPS = ("K4", "r", "n", "B_w", "C", "C_t", "V")
+
+#: The report's figure for each group's family of spectra.
+TABLE8_FIGURES = {"B_w": 13, "K4": 14, "C": 15, "C_t": 16, "r": 17, "n": 18, "V": 19}
+
+#: The model's valid band [Hz] (the report: agreement with measurement below ~8 Hz).
+VALID_BAND = (0.5, 8.0)
+
+ANALYSES = ("modes", "G", "spectrum", "rms", "rms_wd")
+
+
+@cache
+def report_values() -> dict:
+    """The report's printed values (package data ``data/report_values.json``)."""
+    text = resources.files("guideride").joinpath("data/report_values.json").read_text(
+        encoding="utf-8")
+    return json.loads(text)
+
+
+def table8_design() -> dict[str, tuple[float, float]]:
+    """Table 8's perturbed values: group -> (low, high) [-]."""
+    rows = report_values()["table8"]["rows"]
+    return {r["group"]: (float(r["low"]), float(r["high"])) for r in rows}
+
+
+def default_frequencies(n: int = 1200, fmin: float = 0.1, fmax: float = 30.0) -> np.ndarray:
+    """Log-spaced frequency grid [Hz] for the study (covers the 0.5-8 Hz band)."""
+    return np.logspace(math.log10(fmin), math.log10(fmax), int(n))
+
+
+# ----------------------------------------------------------------------
+# building the varied vehicles
+def vary(base: VehicleParameters, changes: Mapping[str, float]) -> VehicleParameters:
+    """A copy of ``base`` with parameters or non-dimensional groups changed.
+
+    Parameters
+    ----------
+    base : VehicleParameters
+    changes : mapping
+        Keys are dimensional parameters (:data:`VEHICLE_KEYS`, values SI or
+        unit strings) or groups of Table 3 (:data:`guideride.nondim.GROUPS`,
+        values [-]). Dimensional changes are applied first; the groups are
+        then changed with the others held, and the vehicle is rebuilt at the
+        base's m_f [kg], k1 [N/m] and d2 [m] (and its ell, k2).
+
+    Raises
+    ------
+    ParameterError
+        A key that is neither, or a value out of range.
+    ModelError
+        Groups asked of a front-rear asymmetric vehicle.
+    """
+    dim = {k: v for k, v in changes.items() if k in VEHICLE_KEYS}
+    grp = {k: v for k, v in changes.items() if k in GROUPS and k not in VEHICLE_KEYS}
+    unknown = [k for k in changes if k not in dim and k not in grp]
+    if unknown:
+        raise ParameterError(
+            unknown[0], "not a vehicle parameter or non-dimensional group; allowed: "
+            f"{', '.join(VEHICLE_KEYS)} or groups {', '.join(GROUPS)}")
+    p = base.replace(**dim) if dim else base
+    if grp:
+        for k, v in grp.items():
+            if not (isinstance(v, (int, float)) and math.isfinite(v) and v > 0):
+                raise ParameterError(k, f"a non-dimensional group must be a finite number "
+                                        f"> 0, got {v!r}")
+        g = nondimensional(p).replace(**grp)
+        p = from_nondimensional(g, m_f=p.m_f, k1=p.k1, d2=p.d2, ell=p.ell, k2=p.k2,
+                                name=p.name)
+    return p
+
+
+def _si_values(parameters: Mapping[str, Sequence]) -> dict[str, list[float]]:
+    """The design's values as SI floats (unit strings parsed; groups [-])."""
+    if not parameters:
+        raise ParameterError("parameters", "give at least one parameter to vary")
+    out = {}
+    for k, vals in parameters.items():
+        if isinstance(vals, (str, bytes)) or not hasattr(vals, "__len__") or len(vals) == 0:
+            raise ParameterError(k, f"needs a non-empty list of values, got {vals!r}")
+        if k in VEHICLE_KEYS:
+            out[k] = [to_si(k, v, VEHICLE_KEYS[k].dimension) for v in vals]
+        elif k in GROUPS:
+            try:
+                out[k] = [float(v) for v in vals]
+            except (TypeError, ValueError):
+                raise ParameterError(k, f"a non-dimensional group takes numbers, got "
+                                        f"{list(vals)!r}") from None
+        else:
+            raise ParameterError(
+                k, "not a vehicle parameter or non-dimensional group; allowed: "
+                f"{', '.join(VEHICLE_KEYS)} or groups {', '.join(GROUPS)}")
+    return out
+
+
+def _design(parameters: Mapping[str, Sequence[float]], design: str):
+    if design == "oat":
+        cases = [("nominal", math.nan, {})]
+        for k, vals in parameters.items():
+            cases += [(k, v, {k: v}) for v in vals]
+        return cases
+    if design == "grid":
+        keys = list(parameters)
+        return [("grid", math.nan, dict(zip(keys, combo, strict=True)))
+                for combo in itertools.product(*parameters.values())]
+    raise ParameterError("design", f"unknown design {design!r}; allowed: oat, grid")
+
+
+class _Progress:
+    """Progress lines on stderr, at most one per second (and the last)."""
+
+    def __init__(self, total: int, label: str, enabled: bool | Callable | None):
+        self.total, self.label = total, label
+        if enabled is None:
+            enabled = total >= 20
+        self.cb = enabled if callable(enabled) else None
+        self.enabled = bool(enabled)
+        self.t0 = self.last = time.monotonic()
+
+    def __call__(self, i: int) -> None:
+        if not self.enabled:
+            return
+        if self.cb is not None:
+            self.cb(i, self.total)
+            return
+        now = time.monotonic()
+        if i == self.total or now - self.last >= 1.0:
+            self.last = now
+            print(f"{self.label}: case {i}/{self.total} ({now - self.t0:.1f} s)",
+                  file=sys.stderr, flush=True)
+
+
+# ----------------------------------------------------------------------
+# the analyses (numbers from the frequency-domain modules)
+def _sidewall_abs(model, f_hz: np.ndarray) -> np.ndarray:
+    from .frequency import sidewall_response
+
+    r = sidewall_response(model, f_hz, ell=model.ell, walls="one")
+    return np.abs(np.asarray(r.H)).reshape(len(f_hz), -1)[:, 0]
+
+
+def _spectrum(model, roughness, f_hz: np.ndarray):
+    from .spectra import acceleration_spectrum
+
+    return acceleration_spectrum(model, roughness, f_hz)
+
+
+def _resolve_roughness(roughness):
+    from .roughness import Roughness, roughness_preset
+
+    if roughness is None:
+        return roughness_preset("airtrans-fig11")
+    if isinstance(roughness, Roughness):
+        return roughness
+    if isinstance(roughness, str):
+        return roughness_preset(roughness)
+    raise ParameterError("roughness", f"expected a Roughness or a preset name, got "
+                                      f"{roughness!r}")
+
+
+def _analyse(p: VehicleParameters, analysis: str, *, f_hz, roughness, ell, dof, band):
+    model = linearize(p, dof=dof, ell=ell)
+    if analysis == "modes":
+        m = compute_modes(model)
+        return {
+            "f_undamped_hz": np.array([u.frequency_hz for u in m.undamped]),
+            "f_damped_hz": np.array([d.frequency_hz if d.kind == "oscillatory" else math.nan
+                                     for d in m.damped][:dof]),
+            "damping_ratio": np.array([d.damping_ratio if d.kind == "oscillatory"
+                                       else math.nan for d in m.damped][:dof]),
+        }
+    if analysis == "G":
+        return {"G_abs": _sidewall_abs(model, f_hz)}
+    s = _spectrum(model, roughness, f_hz)
+    norm = roughness.normalization(p.V)
+    out = {"rms_m_s2": float(s.rms(*band)), "rms_normalized": float(s.rms(*band)) /
+           math.sqrt(norm)}
+    if analysis in ("spectrum", "rms_wd"):
+        out["rms_wd_m_s2"] = float(s.rms_wd(*band))
+    if analysis == "spectrum":
+        psd = np.asarray(s.psd, dtype=float).reshape(len(f_hz))
+        out["psd"] = psd
+        out["psd_normalized"] = psd / norm
+    return out
+
+
+def _normalized_unit(roughness) -> str:
+    """Units of P_y / (C V^(p-1)) = |G|^2 / f^p: s^(p-4)."""
+    p = roughness.exponent
+    return f"s^{p - 4:g} (P_y / (C V^(p-1)), eq. 50/54)"
+
+
+_UNITS = {"psd": "(m/s^2)^2/Hz",
+          "G_abs": "1/s^2 (m/s^2 per m)", "rms_m_s2": "m/s^2", "rms_wd_m_s2": "m/s^2",
+          "rms_normalized": "(m/s^2)/sqrt(A V)", "f_undamped_hz": "Hz",
+          "f_damped_hz": "Hz", "damping_ratio": "-"}
+
+
+def sweep(parameters: Mapping[str, Sequence[float]], *, base: VehicleParameters | None = None,
+          design: str = "oat", analysis: str = "spectrum", f_hz=None, roughness=None,
+          ell: float = 0.0, dof: int = 6, band: tuple[float, float] = VALID_BAND,
+          progress: bool | Callable | None = None):
+    """Run an analysis over a design of parameter values.
+
+    Parameters
+    ----------
+    parameters : mapping
+        Name -> list of values. Names are dimensional parameters (SI numbers
+        or unit strings) or groups of Table 3 [-] (see :func:`vary`).
+    base : VehicleParameters, optional
+        The nominal vehicle (default :func:`guideride.airtrans`).
+    design : {"oat", "grid"}
+        One at a time (a ``case`` dimension; the first case is the nominal
+        vehicle) or the full grid (one dimension per parameter).
+    analysis : {"modes", "G", "spectrum", "rms", "rms_wd"}
+    f_hz : array_like, optional
+        Frequencies [Hz] for "G" and the spectra (default
+        :func:`default_frequencies`).
+    roughness : Roughness or str, optional
+        Input spectrum (default the report's ``airtrans-fig11``, A V/f^2).
+    ell : float
+        Passenger position [m] (default 0, the vehicle centre, as Table 8).
+    dof : {6, 4}
+    band : (float, float)
+        Band of the RMS values [Hz] (default 0.5-8 Hz).
+    progress : bool or callable, optional
+        Progress on stderr (default: on for 20 cases or more); a callable
+        gets ``(done, total)``.
+
+    Returns
+    -------
+    xarray.Dataset
+        Variables per analysis (``psd``, ``psd_normalized``, ``G_abs`` over
+        ``frequency_hz``; ``rms_m_s2``, ``rms_normalized``, ``rms_wd_m_s2``;
+        ``f_undamped_hz``, ``f_damped_hz``, ``damping_ratio`` over ``mode``),
+        with each varied parameter's value as a coordinate.
+    """
+    import xarray as xr
+
+    if analysis not in ANALYSES:
+        raise ParameterError("analysis", f"unknown analysis {analysis!r}; allowed: "
+                                         f"{', '.join(ANALYSES)}")
+    if dof not in (4, 6):
+        raise ParameterError("dof", f"must be 6 or 4, got {dof!r}")
+    fmin, fmax = (float(b) for b in band)
+    if not 0 < fmin < fmax:
+        raise ParameterError("band", f"needs 0 < fmin < fmax, got {band!r}")
+    base = airtrans() if base is None else base
+    f = default_frequencies() if f_hz is None else np.asarray(f_hz, dtype=float)
+    if f.ndim != 1 or f.size < 2 or np.any(f <= 0) or np.any(np.diff(f) <= 0):
+        raise ParameterError("f_hz", "frequencies must be > 0 Hz and strictly increasing")
+    rough = _resolve_roughness(roughness) if analysis != "modes" and analysis != "G" else None
+    parameters = _si_values(parameters)
+    cases = _design(parameters, design)
+    prog = _Progress(len(cases), f"sweep[{analysis}]", progress)
+    results = []
+    for i, (_, _, changes) in enumerate(cases, start=1):
+        p = vary(base, changes)
+        results.append(_analyse(p, analysis, f_hz=f, roughness=rough, ell=ell, dof=dof,
+                                band=(fmin, fmax)))
+        prog(i)
+    keys = list(results[0])
+    if design == "oat":
+        dims: tuple[str, ...] = ("case",)
+        shape: tuple[int, ...] = (len(cases),)
+        coords = {"case": np.arange(len(cases)),
+                  "parameter": ("case", np.array([c[0] for c in cases], dtype=object)),
+                  "value": ("case", np.array([c[1] for c in cases], dtype=float))}
+        for k in parameters:
+            nominal = _nominal_value(base, k)
+            coords[k] = ("case", np.array([c[2].get(k, nominal) for c in cases],
+                                          dtype=float))
+    else:
+        dims = tuple(parameters)
+        shape = tuple(len(v) for v in parameters.values())
+        coords = {k: np.asarray(v, dtype=float) for k, v in parameters.items()}
+    data = {}
+    for k in keys:
+        arr = np.array([r[k] for r in results], dtype=float)
+        extra: tuple[str, ...] = ()
+        if arr.ndim == 2:
+            extra = ("frequency_hz",) if k in ("psd", "psd_normalized", "G_abs") else ("mode",)
+        unit = _normalized_unit(rough) if k == "psd_normalized" else _UNITS[k]
+        data[k] = (dims + extra, arr.reshape(shape + arr.shape[1:]), {"units": unit})
+    if any("frequency_hz" in v[0] for v in data.values()):
+        coords["frequency_hz"] = ("frequency_hz", f, {"units": "Hz"})
+    if any("mode" in v[0] for v in data.values()):
+        coords["mode"] = np.arange(1, dof + 1)
+    attrs = {"analysis": analysis, "design": design, "dof": dof, "ell_m": float(ell),
+             "band_hz": [fmin, fmax], "base": base.name,
+             "base_parameters_si": json.dumps(base.to_dict()),
+             "source": "guideride.sensitivity.sweep"}
+    if rough is not None:
+        attrs["roughness"] = rough.describe()
+    return xr.Dataset(data, coords=coords, attrs=attrs)
+
+
+def _nominal_value(base: VehicleParameters, key: str) -> float:
+    if key in VEHICLE_KEYS:
+        return float(getattr(base, key))
+    return float(getattr(nondimensional(base), key))
+
+
+def to_netcdf(ds, path) -> Path:
+    """Save a sweep (or study) dataset to NetCDF atomically (h5netcdf engine)."""
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    ds = ds.copy()
+    for name in list(ds.coords):  # object-dtype string coordinates -> fixed str
+        if ds[name].dtype == object:
+            ds[name] = ds[name].astype(str)
+    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
+    os.close(fd)
+    try:
+        ds.to_netcdf(tmp, engine="h5netcdf")
+        os.replace(tmp, path)
+    except BaseException:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
+        raise
+    return path
+
+
+# ----------------------------------------------------------------------
+# the report's study (Table 8)
+@dataclass(frozen=True)
+class SensitivityResult:
+    """The Table 8 study: spectra of every case, metrics and rankings.
+
+    Attributes
+    ----------
+    dataset : xarray.Dataset
+        ``case`` x ``frequency_hz``: ``psd`` [(m/s^2)^2/Hz] at fixed A,
+        ``psd_normalized`` (P_y/(A V)), RMS values; per case ``group``,
+        ``level`` (nominal/low/high), ``value``; metrics per case.
+    metrics : dict
+        group -> {"low": {...}, "high": {...}, "effect": {...}} with the
+        metrics ``rms_ratio``, ``rms_ratio_normalized``, ``db_change``,
+        ``db_change_fixed_A``.
+    rankings : dict
+        metric -> list of groups, largest effect first.
+    nominal_groups : dict
+        The nominal groups used [-].
+    band_hz : tuple
+    """
+
+    dataset: object
+    metrics: dict
+    rankings: dict
+    nominal_groups: dict
+    band_hz: tuple
+
+    #: The two headline metrics (the issue's), plus the normalised RMS for V-bar.
+    HEADLINE = ("rms_ratio", "db_change")
+
+    def comparison(self) -> dict:
+        """The computed rankings set beside the report's conclusion.
+
+        For each metric: the ranking, whether the report's three dominant
+        groups (r, n, V) are the computed top three, whether B_w is the
+        least, and a sentence saying so (and where they disagree).
+        """
+        concl = report_values()["table8"]["conclusion"]
+        dominant = set(concl["dominant"])
+        out = {}
+        for metric, ranking in self.rankings.items():
+            top3 = ranking[:3]
+            agree_top = set(top3) == dominant
+            bw_last = ranking[-1] == "B_w"
+            effects = {g: self.metrics[g]["effect"][metric] for g in ranking}
+            if agree_top:
+                text = (f"agrees: the top three are {', '.join(top3)} (report: steering gain "
+                        "r, n and speed V dominate)")
+            else:
+                missing = sorted(dominant - set(top3))
+                extra = [g for g in top3 if g not in dominant]
+                text = (f"disagrees: the top three are {', '.join(top3)}; "
+                        f"{', '.join(extra)} outranks {', '.join(missing)}")
+            text += "; B_w has the least effect" if bw_last else (
+                f"; the least effect is {ranking[-1]}, not B_w")
+            out[metric] = {"ranking": ranking, "effects": effects,
+                           "top3_matches_report": agree_top, "B_w_least": bw_last,
+                           "statement": text}
+        return out
+
+    def to_dict(self) -> dict:
+        return {"band_hz": list(self.band_hz), "nominal_groups": self.nominal_groups,
+                "design": {g: list(v) for g, v in table8_design().items()},
+                "metrics": self.metrics, "rankings": self.rankings,
+                "comparison": self.comparison(),
+                "report_conclusion": report_values()["table8"]["conclusion"]}
+
+
+def _db_change(p_case: np.ndarray, p_nom: np.ndarray, mask: np.ndarray) -> float:
+    a, b = p_case[mask], p_nom[mask]
+    ok = (a > 0) & (b > 0)
+    return float(np.mean(np.abs(10.0 * np.log10(a[ok] / b[ok]))))
+
+
+def table8_study(*, base: VehicleParameters | None = None, f_hz=None, roughness=None,
+                 ell: float = 0.0, dof: int = 6, band: tuple[float, float] = VALID_BAND,
+                 design: Mapping[str, Sequence[float]] | None = None,
+                 progress: bool | Callable | None = None) -> SensitivityResult:
+    """The report's sensitivity study (Table 8, Figures 13-19), with metrics and rankings.
+
+    Parameters
+    ----------
+    base : VehicleParameters, optional
+        Nominal vehicle (default airtrans; its *computed* groups are nominal).
+    f_hz : array_like, optional
+        Frequencies [Hz] (default :func:`default_frequencies`).
+    roughness : Roughness or str, optional
+        Default ``airtrans-fig11`` (A V / f^2, as the report).
+    ell : float
+        Passenger position [m] (default 0: vehicle centre).
+    dof : {6, 4}
+    band : (float, float)
+        Metric band [Hz] (default 0.5-8 Hz).
+    design : mapping, optional
+        group -> values (default Table 8's low and high values).
+    progress : bool or callable, optional
+
+    Returns
+    -------
+    SensitivityResult
+    """
+    base = airtrans() if base is None else base
+    design = dict(table8_design() if design is None else design)
+    for g in design:
+        if g not in GROUPS:
+            raise ParameterError(g, f"the Table 8 study varies groups of Table 3: "
+                                    f"{', '.join(GROUPS)}")
+    ds = sweep(design, base=base, design="oat", analysis="spectrum", f_hz=f_hz,
+               roughness=roughness, ell=ell, dof=dof, band=band, progress=progress)
+    f = ds["frequency_hz"].values
+    mask = (f >= band[0]) & (f <= band[1])
+    if mask.sum() < 2:
+        raise ParameterError("f_hz", f"fewer than two frequencies in the band {band} Hz")
+    par = [str(x) for x in ds["parameter"].values]
+    nom = 0
+    psd, psdn = ds["psd"].values, ds["psd_normalized"].values
+    rms, rmsn = ds["rms_m_s2"].values, ds["rms_normalized"].values
+    n = len(par)
+    cols = {k: np.full(n, math.nan) for k in ("rms_ratio", "rms_ratio_normalized",
+                                               "db_change", "db_change_fixed_A")}
+    for i in range(n):
+        cols["rms_ratio"][i] = rms[i] / rms[nom]
+        cols["rms_ratio_normalized"][i] = rmsn[i] / rmsn[nom]
+        cols["db_change"][i] = _db_change(psdn[i], psdn[nom], mask)
+        cols["db_change_fixed_A"][i] = _db_change(psd[i], psd[nom], mask)
+    levels = ["nominal"]
+    nominal_groups = nondimensional(base).groups()
+    metrics: dict = {}
+    for g in design:
+        idx = [i for i in range(n) if par[i] == g]
+        entry: dict = {"nominal": nominal_groups[g]}
+        for j, i in enumerate(idx):
+            v = float(ds["value"].values[i])
+            lvl = ("low" if v < nominal_groups[g] else "high") if len(idx) == 2 else f"case{j}"
+            levels.append(lvl)
+            entry[lvl] = {"value": v, **{k: float(cols[k][i]) for k in cols}}
+        cases = [entry[k] for k in entry if isinstance(entry[k], dict)]
+        entry["effect"] = {
+            "rms_ratio": max(max(c["rms_ratio"], 1 / c["rms_ratio"]) for c in cases),
+            "rms_ratio_normalized": max(max(c["rms_ratio_normalized"],
+                                            1 / c["rms_ratio_normalized"]) for c in cases),
+            "db_change": max(c["db_change"] for c in cases),
+            "db_change_fixed_A": max(c["db_change_fixed_A"] for c in cases),
+        }
+        metrics[g] = entry
+    rankings = {m: sorted(metrics, key=lambda g, m=m: -metrics[g]["effect"][m])
+                for m in ("rms_ratio", "rms_ratio_normalized", "db_change",
+                          "db_change_fixed_A")}
+    ds = ds.assign_coords(level=("case", np.array(levels, dtype=object)))
+    for k, v in cols.items():
+        ds[k] = ("case", v, {"units": "-" if "ratio" in k else "dB",
+                             "band_hz": f"{band[0]}-{band[1]}"})
+    ds.attrs["study"] = "Smith & Tsao 1976, Table 8 (one at a time, non-dimensional form)"
+    return SensitivityResult(ds, metrics, rankings, nominal_groups,
+                             (float(band[0]), float(band[1])))
+
+
+__all__ = ["TABLE8_GROUPS", "TABLE8_FIGURES", "VALID_BAND", "ANALYSES", "report_values",
+           "table8_design", "default_frequencies", "vary", "sweep", "to_netcdf",
+           "SensitivityResult", "table8_study"]
