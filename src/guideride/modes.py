@@ -40,11 +40,16 @@ class UndampedMode:
     omega_bar : float
         Non-dimensional frequency w / w* [-].
     rate_1_s : float
-        For real modes, sqrt(-w^2) [1/s]; else 0.
+        For real modes, sqrt(-w^2) [1/s] (the divergence rate); else 0.
     shape : dict
         Normalised mode shape keyed by coordinate name [-].
     near : tuple of int
         Modes whose frequency lies within 1 % of this one.
+    w2 : complex
+        The eigenvalue w^2 of D = M^-1 K [1/s^2]. Complex only where the
+        non-symmetric K makes two undamped modes coalesce (flutter of the
+        undamped system); such a mode is listed as ``"oscillatory"`` at
+        ``Re sqrt(w^2)``, its shape the real part of the aligned eigenvector.
     """
 
     mode: int
@@ -54,16 +59,17 @@ class UndampedMode:
     rate_1_s: float
     shape: dict
     near: tuple = ()
+    w2: complex = 0j
 
     def to_dict(self) -> dict:
+        """The JSON entry: ``mode``, ``kind``, then ``frequency_hz`` and
+        ``omega_bar`` (oscillatory) or ``rate_1_s`` (real), then ``shape``."""
         d = {"mode": self.mode, "kind": self.kind}
         if self.kind == "oscillatory":
             d.update(frequency_hz=self.frequency_hz, omega_bar=self.omega_bar)
         else:
             d.update(rate_1_s=self.rate_1_s)
         d["shape"] = dict(self.shape)
-        if self.near:
-            d["near"] = list(self.near)
         return d
 
 
@@ -97,6 +103,8 @@ class DampedMode:
     eigenvalue: complex
 
     def to_dict(self) -> dict:
+        """The JSON entry: ``mode``, ``kind``, then ``frequency_hz``,
+        ``omega_bar`` and ``damping_ratio`` (oscillatory) or ``rate_1_s`` (real)."""
         d = {"mode": self.mode, "kind": self.kind}
         if self.kind == "oscillatory":
             d.update(frequency_hz=self.frequency_hz, omega_bar=self.omega_bar,
@@ -107,8 +115,21 @@ class DampedMode:
 
 
 def normalize_shape(v: np.ndarray, tie_tol: float = 1e-6) -> np.ndarray:
-    """Scale a (real) shape so that its largest-magnitude component is +1;
-    on a tie within ``tie_tol`` the first such component is +1."""
+    """Scale a (real) shape so that its largest-magnitude component is +1.
+
+    Parameters
+    ----------
+    v : ndarray, shape (n,)
+        The shape, in state order (x_f, x_r, theta_f, theta_r, x_m, psi).
+    tie_tol : float
+        Components whose magnitude is within ``tie_tol`` (relative) of the
+        largest tie; the first of them in state order becomes +1 [-].
+
+    Returns
+    -------
+    ndarray
+        ``v`` divided by that component (``v`` itself if it is zero).
+    """
     v = np.asarray(v, dtype=float)
     mag = np.abs(v)
     top = mag.max()
@@ -118,12 +139,32 @@ def normalize_shape(v: np.ndarray, tie_tol: float = 1e-6) -> np.ndarray:
     return v / v[i]
 
 
+def _tidy(v: float) -> float:
+    """Print |v| < 5e-4 as 0.000, not -0.000."""
+    return v if abs(v) >= 5e-4 else 0.0
+
+
 @dataclass(frozen=True)
 class Modes:
     """Undamped and damped modes of a linear model.
 
     Use :meth:`table` for a readable table like the report's Tables 5-7,
     :meth:`to_dict` for JSON, :meth:`plot` for a bar chart of the shapes.
+
+    Attributes
+    ----------
+    undamped : tuple of UndampedMode
+        Eq. (36), sorted by frequency (real modes last).
+    damped : tuple of DampedMode
+        Eigenvalues of A: complex pairs by damped frequency, then real ones.
+    dof : int
+        6 or 4.
+    coordinate_names : tuple of str
+        The coordinates the shapes are keyed by (no ``x_f``, ``x_r`` in 4-DOF).
+    w_star : float
+        The reference frequency w* [rad/s].
+    shapes : ndarray, shape (n, n_modes)
+        The normalised undamped shapes as columns [-].
     """
 
     undamped: tuple[UndampedMode, ...]
@@ -134,11 +175,13 @@ class Modes:
     shapes: np.ndarray  # (n, n_modes) normalised, columns
 
     def to_dict(self) -> dict:
+        """``{"dof": ..., "undamped": [...], "damped": [...]}`` (the CLI's JSON)."""
         return {"dof": self.dof, "undamped": [m.to_dict() for m in self.undamped],
                 "damped": [m.to_dict() for m in self.damped]}
 
     def near_pairs(self) -> list[tuple[int, int]]:
-        """Pairs of undamped modes (1-based) within 1 % in frequency."""
+        """Pairs of undamped modes (1-based) within 1 % in frequency
+        (:data:`NEAR_PAIR_RTOL`), whose shapes are only defined as a subspace."""
         out = []
         for m in self.undamped:
             out += [(m.mode, j) for j in m.near if j > m.mode]
@@ -147,8 +190,12 @@ class Modes:
     def table(self) -> str:
         """The modes as text (Tables 5/6 and 7 layout)."""
         names = self.coordinate_names
-        lines = [f"{self.dof}-DOF model, w* = {self.w_star:.4g} rad/s", "",
-                 "Undamped natural frequencies and normalised mode shapes (eq. 36)"]
+        t_und, t_damp = ("Table 5", "Table 7") if self.dof == 6 else ("Table 6", "Table 7")
+        lines = [f"{self.dof}-DOF model, w* = {self.w_star:.4g} rad/s, "
+                 f"f* = {self.w_star / (2 * np.pi):.4g} Hz", "",
+                 f"Undamped natural frequencies and normalised mode shapes "
+                 f"(eq. 36; report {t_und})",
+                 "shapes: X/x*, theta r/(n x*), psi d2/x*; largest component +1"]
         head = f"{'mode':>4} {'w_bar':>8} {'f [Hz]':>8} " + " ".join(f"{n:>8}" for n in names)
         lines += [head, "-" * len(head)]
         for m in self.undamped:
@@ -156,12 +203,17 @@ class Modes:
                 freq = f"{m.omega_bar:8.4f} {m.frequency_hz:8.3f}"
             else:
                 freq = f"{'real':>8} {m.rate_1_s:8.3f}"
-            shp = " ".join(f"{m.shape[n]:8.3f}" for n in names)
+            shp = " ".join(f"{_tidy(m.shape[n]):8.3f}" for n in names)
             lines.append(f"{m.mode:4d} {freq} {shp}")
         for a, b in self.near_pairs():
             lines.append(f"  note: modes {a} and {b} lie within 1 % in frequency; any "
                          "combination of their shapes is (nearly) a mode: compare as a subspace")
-        lines += ["", "Damped natural frequencies and damping ratios (eigenvalues of A)"]
+        for m in self.undamped:
+            if m.w2.imag != 0.0:
+                lines.append(f"  note: mode {m.mode} has a complex w^2 = {m.w2:.4g} 1/s^2 "
+                             "(coalesced pair: the undamped system flutters)")
+        lines += ["", f"Damped natural frequencies and damping ratios "
+                      f"(eigenvalues of A; report {t_damp})"]
         head = f"{'mode':>4} {'w_d_bar':>8} {'f_d [Hz]':>9} {'zeta':>8}"
         lines += [head, "-" * len(head)]
         for m in self.damped:
@@ -176,7 +228,17 @@ class Modes:
         return self.table()
 
     def plot(self, ax=None):
-        """Bar chart of the normalised undamped shapes; returns the Axes."""
+        """Bar chart of the normalised undamped shapes.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new figure by default.
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+        """
         import matplotlib.pyplot as plt
 
         if ax is None:
@@ -217,38 +279,40 @@ def modes(model: LinearModel) -> Modes:
     ev, vec = np.linalg.eig(D)
     entries = []
     for lam, v in zip(ev, vec.T, strict=True):
-        # shapes of an oscillatory mode of a real D are real up to a phase
+        # the eigenvector of a real eigenvalue of the real D is real up to a phase
         vn = S * v
         vn = (vn * np.exp(-1j * np.angle(vn[np.argmax(np.abs(vn))]))).real
-        if abs(lam.imag) <= 1e-9 * abs(lam) and lam.real > 0:
-            w = float(np.sqrt(lam.real))
-            entries.append(("oscillatory", w, 0.0, normalize_shape(vn)))
-        else:
-            entries.append(("real", 0.0, float(np.sqrt(abs(lam))), normalize_shape(vn)))
+        lam = complex(lam)
+        if lam.imag == 0.0 and lam.real <= 0.0:
+            entries.append(("real", 0.0, float(np.sqrt(-lam.real)), normalize_shape(vn), lam))
+        else:  # w^2 > 0, or a complex w^2 (coalesced pair): oscillates at Re sqrt(w^2)
+            w = float(np.sqrt(lam).real)
+            entries.append(("oscillatory", w, 0.0, normalize_shape(vn), lam))
     entries.sort(key=lambda e: (e[0] != "oscillatory", e[1], e[2]))
-    freqs = [e[1] for e in entries]
+    freqs = [e[1] if e[0] == "oscillatory" else 0.0 for e in entries]
     undamped = []
-    for i, (kind, w, rate, shp) in enumerate(entries):
+    for i, (kind, w, rate, shp, lam) in enumerate(entries):
         near = tuple(j + 1 for j, wj in enumerate(freqs)
                      if j != i and kind == "oscillatory" and wj > 0
                      and abs(wj - w) <= NEAR_PAIR_RTOL * max(w, wj))
         undamped.append(UndampedMode(
             mode=i + 1, kind=kind, frequency_hz=w / (2 * np.pi), omega_bar=w / ws,
             rate_1_s=rate, shape={n: float(s) for n, s in zip(names, shp, strict=True)},
-            near=near))
+            near=near, w2=lam))
+    # LAPACK returns the real eigenvalues of a real matrix with imaginary part 0
+    # exactly, and complex ones in conjugate pairs: one of each pair is kept.
     lam = np.linalg.eigvals(model.A)
-    pairs = sorted([x for x in lam if x.imag > 0], key=lambda x: x.imag)
-    reals = sorted([x for x in lam if x.imag == 0 or abs(x.imag) <= 1e-12 * abs(x)],
-                   key=lambda x: x.real)
+    pairs = sorted([complex(x) for x in lam if x.imag > 0], key=lambda x: (x.imag, x.real))
+    reals = sorted([float(x.real) for x in lam if x.imag == 0])
     damped = []
     for x in pairs:
         damped.append(DampedMode(
             mode=len(damped) + 1, kind="oscillatory", frequency_hz=x.imag / (2 * np.pi),
             omega_bar=x.imag / ws, damping_ratio=abs(x.real) / abs(x), rate_1_s=0.0,
-            eigenvalue=complex(x)))
+            eigenvalue=x))
     for x in reals:
         damped.append(DampedMode(
             mode=len(damped) + 1, kind="real", frequency_hz=0.0, omega_bar=0.0,
-            damping_ratio=1.0, rate_1_s=float(x.real), eigenvalue=complex(x.real)))
+            damping_ratio=1.0, rate_1_s=x, eigenvalue=complex(x)))
     shapes = np.array([[m.shape[n] for n in names] for m in undamped]).T
     return Modes(tuple(undamped), tuple(damped), model.dof, tuple(names), ws, shapes)

@@ -28,14 +28,16 @@ from __future__ import annotations
 import dataclasses
 import difflib
 import math
+import numbers
 import os
 import tomllib
+from collections.abc import Mapping
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
 from .errors import ParameterError, ParameterFileError
-from .units import format_si, to_si
+from .units import DIMENSIONS, format_si, to_si
 
 G_STANDARD = 9.80665
 """Standard gravity [m/s^2], used to turn the report's lbf weights into masses."""
@@ -82,17 +84,30 @@ VEHICLE_KEYS: dict[str, _Spec] = {
 }
 
 
-def _check(name: str, value: float) -> float:
+_RULE_TEXT = {"positive": "> 0", "nonnegative": ">= 0"}
+
+
+def _check(name: str, value, raw=None) -> float:
+    """Validate one vehicle value (SI number, or a unit string/quantity that is
+    converted first); ``raw`` is what the user gave, for the message."""
     spec = VEHICLE_KEYS[name]
-    if not isinstance(value, (int, float)) or isinstance(value, bool):
-        raise ParameterError(name, f"must be a number in SI, got {value!r}")
+    raw = value if raw is None else raw
+    if isinstance(value, bool) or not isinstance(value, numbers.Real):
+        if isinstance(value, str) or hasattr(value, "magnitude"):
+            value = to_si(name, value, spec.dimension)
+        else:
+            raise ParameterError(
+                name, f"must be a number (SI) or a string with units, got {value!r}")
     value = float(value)
     if not math.isfinite(value):
-        raise ParameterError(name, f"must be finite, got {value!r}")
-    if spec.rule == "positive" and not value > 0:
-        raise ParameterError(name, f"must be > 0, got {value!r}")
-    if spec.rule == "nonnegative" and not value >= 0:
-        raise ParameterError(name, f"must be >= 0, got {value!r}")
+        raise ParameterError(name, f"must be finite, got {raw!r}")
+    ok = {"positive": value > 0, "nonnegative": value >= 0}.get(spec.rule, True)
+    if not ok:
+        si = DIMENSIONS[spec.dimension].si
+        got = f"{value:.6g} {si}".strip()
+        if isinstance(raw, str):
+            got += f" (from {raw!r})"
+        raise ParameterError(name, f"must be {_RULE_TEXT[spec.rule]}, got {got}")
     return value
 
 
@@ -171,6 +186,8 @@ class VehicleParameters:
     def __post_init__(self):
         for key in VEHICLE_KEYS:
             object.__setattr__(self, key, _check(key, getattr(self, key)))
+        if not isinstance(self.name, str):
+            raise ParameterError("name", f"must be a string, got {self.name!r}")
 
     # -- construction -------------------------------------------------
     @classmethod
@@ -195,24 +212,29 @@ class VehicleParameters:
             Unknown key (with a suggestion), missing key, wrong dimension,
             value out of range.
         """
+        if not isinstance(values, Mapping):
+            raise ParameterError("vehicle", f"must be a table of parameters, got {values!r}")
         unknown = [k for k in values if k not in VEHICLE_KEYS]
         if unknown:
-            k = unknown[0]
-            close = difflib.get_close_matches(k, list(VEHICLE_KEYS), n=1)
-            hint = f"; did you mean '{close[0]}'?" if close else ""
+            k = str(unknown[0])
             raise ParameterError(
-                k, f"unknown vehicle parameter{hint} Allowed: {', '.join(VEHICLE_KEYS)}"
+                k, f"unknown vehicle parameter{_did_you_mean(k, VEHICLE_KEYS)}. "
+                   f"Allowed: {', '.join(VEHICLE_KEYS)}"
             )
+        if base is None:
+            missing = [k for k in VEHICLE_KEYS if k not in values]
+            if missing:
+                also = f" (also missing: {', '.join(missing[1:])})" if missing[1:] else ""
+                raise ParameterError(
+                    missing[0], "missing; with preset = \"none\" every vehicle key is "
+                                f"required{also}"
+                )
         out = {}
         for key, spec in VEHICLE_KEYS.items():
             if key in values:
-                out[key] = _check(key, to_si(key, values[key], spec.dimension))
-            elif base is not None:
-                out[key] = getattr(base, key)
+                out[key] = _check(key, to_si(key, values[key], spec.dimension), values[key])
             else:
-                raise ParameterError(
-                    key, "missing; with preset = \"none\" every vehicle key is required"
-                )
+                out[key] = getattr(base, key)
         return cls(**out, name=name)
 
     def replace(self, **changes) -> VehicleParameters:
@@ -294,22 +316,53 @@ PRESETS = {"airtrans": airtrans}
 """Named parameter sets: name -> factory returning :class:`VehicleParameters`."""
 
 
+def _did_you_mean(word: str, allowed) -> str:
+    close = difflib.get_close_matches(str(word), list(allowed), n=1)
+    return f"; did you mean '{close[0]}'?" if close else ""
+
+
 def preset(name: str) -> VehicleParameters:
-    """A named parameter set (see :data:`PRESETS`)."""
+    """A named parameter set (see :data:`PRESETS`).
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`PRESETS` (``"airtrans"``).
+
+    Raises
+    ------
+    ParameterError
+        Unknown name (with a suggestion). ``"none"`` is only meaningful as
+        ``preset = "none"`` in a parameter file.
+    """
     try:
         return PRESETS[name]()
-    except KeyError:
-        close = difflib.get_close_matches(str(name), list(PRESETS), n=1)
-        hint = f"; did you mean '{close[0]}'?" if close else ""
+    except (KeyError, TypeError):
+        if name == "none":
+            raise ParameterError(
+                "preset", "'none' names no parameter set; use preset = \"none\" in a "
+                          f"parameter file that gives every [vehicle] key. Presets: "
+                          f"{', '.join(PRESETS)}"
+            ) from None
         raise ParameterError(
-            "preset", f"unknown preset {name!r}{hint} Allowed: {', '.join(PRESETS)}, none"
+            "preset", f"unknown preset {name!r}{_did_you_mean(name, PRESETS)}. "
+                      f"Allowed: {', '.join(PRESETS)}"
         ) from None
 
 
 # ----------------------------------------------------------------------
 # TOML
-#: Tables a parameter file may have beyond ``[vehicle]``. Other modules
-#: register a parser here: name -> callable(dict) -> object, and a writer.
+#: Tables a parameter file may have beyond ``[vehicle]``: table name -> an
+#: object with two methods,
+#:
+#: * ``apply(params, table, *, base_preset) -> VehicleParameters``: validate
+#:   the table's dict (raise :class:`ParameterError` naming the key) and
+#:   return the parameter set carrying it;
+#: * ``dump(params) -> list[str]``: the TOML lines of the table (header
+#:   included), such that reading them back with :func:`loads_parameters`
+#:   gives the identical set.
+#:
+#: Other modules register themselves here on import.
 EXTRA_TABLES: dict[str, Any] = {}
 
 
@@ -343,24 +396,22 @@ def loads_parameters(text: str, *, source: str = "<string>") -> VehicleParameter
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ParameterFileError(f"{source}: not valid TOML ({exc})") from None
+    for key in data:
+        if key not in ("preset", "vehicle") and key not in EXTRA_TABLES:
+            allowed = ["preset", "vehicle", *EXTRA_TABLES]
+            raise ParameterFileError(
+                f"{source}: unknown table or key {key!r}{_did_you_mean(key, allowed)}. "
+                f"Allowed: {', '.join(allowed)}"
+            )
     preset_name = data.pop("preset", "airtrans")
     if not isinstance(preset_name, str):
         raise ParameterError("preset", f"must be a string, got {preset_name!r}")
     base = None if preset_name == "none" else preset(preset_name)
     vehicle = data.pop("vehicle", {})
     if not isinstance(vehicle, dict):
-        raise ParameterFileError(f"{source}: 'vehicle' must be a table [vehicle]")
-    extras = {}
-    for key, value in data.items():
-        if key in EXTRA_TABLES:
-            extras[key] = value
-            continue
-        allowed = ["preset", "vehicle", *EXTRA_TABLES]
-        close = difflib.get_close_matches(key, allowed, n=1)
-        hint = f"; did you mean '{close[0]}'?" if close else ""
-        raise ParameterFileError(
-            f"{source}: unknown table or key {key!r}{hint} Allowed: {', '.join(allowed)}"
-        )
+        raise ParameterFileError(f"{source}: 'vehicle' must be a table [vehicle], "
+                                 f"got {vehicle!r}")
+    extras = dict(data)
     params = VehicleParameters.from_mapping(
         vehicle, name=preset_name if base is not None and not vehicle else "custom", base=base
     )

@@ -6,13 +6,18 @@ quantities per angle (``c`` [N/rad], ``c_t`` [N m/rad], ``b_w``
 [N m s/rad]) a string must carry an explicit angle unit: pint reads
 ``"600 lbf"`` as a force, which is dimensionally "per radian" only because
 radians are dimensionless, so such strings are rejected rather than read
-silently per radian.
+silently per radian. Likewise an angle unit where none belongs
+(``"400 lbf*rad/in"`` for a stiffness) is an error, and an angular frequency
+given for a frequency in Hz (``"10 rad/s"``) is converted with its 2 pi,
+never read as Hz. A string holding only a number (``"0.35"``) is a bare
+number, i.e. SI.
 """
 
 from __future__ import annotations
 
 import functools
 import math
+import numbers
 from dataclasses import dataclass
 
 from .errors import UnitError
@@ -67,7 +72,37 @@ DIMENSIONS: dict[str, Dimension] = {
     "roughness_a": Dimension("roughness constant A [length]", "m"),
 }
 
-_ANGLE_UNITS = ("rad", "radian", "deg", "degree", "°", "arcmin", "arcsec", "grad", "turn", "rev")
+#: Power of the angle unit each dimension must carry in a string: ``-1`` for
+#: the quantities per angle, ``+1`` for angles, ``0`` otherwise. pint treats
+#: the radian as dimensionless, so this is checked separately from the
+#: dimension: ``"600 lbf"`` for ``c`` and ``"400 lbf*rad/in"`` for ``k1``
+#: are errors, not silent per-radian readings.
+_ANGLE_POWER = {"angle": 1}
+
+_TWO_PI = 2.0 * math.pi
+
+
+def angle_power(q) -> int:
+    """The net power of angle units (rad, deg, turn, ...) in a pint quantity.
+
+    Parameters
+    ----------
+    q : pint.Quantity
+        Any quantity of the package's registry.
+
+    Returns
+    -------
+    int
+        E.g. ``-1`` for ``lbf/deg``, ``+1`` for ``rad/s``, ``0`` for ``Hz``.
+    """
+    root = q.to_root_units()
+    return int(round(dict(root.unit_items()).get("radian", 0)))
+
+
+def _expected_angle_power(dim: Dimension, dimension: str) -> int:
+    if dim.per_angle:
+        return -1
+    return _ANGLE_POWER.get(dimension, 0)
 
 
 def to_si(name: str, value, dimension: str) -> float:
@@ -79,7 +114,8 @@ def to_si(name: str, value, dimension: str) -> float:
         The parameter's key, used in error messages.
     value : float, int, str or pint.Quantity
         A bare number (taken as SI), a string with units (``"400 lbf/in"``),
-        or a pint quantity.
+        or a pint quantity. A string of a bare number (``"0.35"``) is a bare
+        number.
     dimension : str
         A key of :data:`DIMENSIONS`.
 
@@ -92,49 +128,80 @@ def to_si(name: str, value, dimension: str) -> float:
     ------
     UnitError
         Unknown unit, wrong dimension, a per-angle quantity without an
-        explicit angle unit, or a non-finite number.
+        explicit angle unit (``"600 lbf"`` for ``c``; write ``"600 lbf/deg"``),
+        an angle unit where none belongs, or a non-finite number.
+
+    Notes
+    -----
+    Frequencies: ``"2 Hz"`` is 2 Hz; an angular frequency such as
+    ``"10 rad/s"`` or ``"60 rpm"`` is converted with its factor 2 pi
+    (``"2 pi rad/s"`` is 1 Hz), never read as Hz.
     """
     dim = DIMENSIONS[dimension]
     if isinstance(value, bool):
         raise UnitError(name, f"expected a number or a quantity string, got {value!r}")
-    if isinstance(value, (int, float)):
+    if isinstance(value, numbers.Real):
         out = float(value)
     else:
         reg = ureg()
-        import pint
 
         if isinstance(value, str):
             text = value.strip()
             if not text:
                 raise UnitError(name, "empty string; give a number or e.g. '400 lbf/in'")
-            if dim.per_angle and not any(a in text for a in _ANGLE_UNITS):
-                raise UnitError(
-                    name,
-                    f"must be a {dim.name} with an explicit angle unit "
-                    f"(e.g. '600 lbf/deg' or '{dim.si}'), got {value!r}",
-                )
             try:
                 q = reg.Quantity(text)
-            except (pint.errors.UndefinedUnitError, pint.errors.DefinitionSyntaxError,
-                    ValueError, TypeError, AttributeError, AssertionError) as exc:
-                raise UnitError(name, f"cannot parse {value!r} as a quantity ({exc})") from None
+            except Exception as exc:  # noqa: BLE001 - pint's parser raises many kinds
+                msg = " ".join(str(exc).split()) or type(exc).__name__
+                raise UnitError(name, f"cannot parse {value!r} as a quantity ({msg})") from None
         elif isinstance(value, reg.Quantity):
             q = value
-        elif hasattr(value, "to") and hasattr(value, "magnitude"):
+        elif hasattr(value, "to") and hasattr(value, "magnitude") and hasattr(value, "units"):
             q = reg.Quantity(value.magnitude, str(value.units))
         else:
             raise UnitError(name, f"expected a number or a quantity string, got {value!r}")
-        try:
-            if dim.si == "":
-                out = float(q.to("dimensionless").magnitude)
-            else:
-                out = float(q.to(dim.si).magnitude)
-        except pint.errors.DimensionalityError:
-            raise UnitError(
-                name, f"must be a {dim.name}, got {value!r}"
-            ) from None
+        if not isinstance(q, reg.Quantity):  # pint returns a plain number for "3*4"
+            q = reg.Quantity(q)
+        if not isinstance(q.magnitude, numbers.Real) or isinstance(q.magnitude, bool):
+            raise UnitError(name, f"expected a scalar quantity, got {value!r}")
+        if not q.unit_items():
+            out = float(q.magnitude)  # a bare number in a string: SI
+        else:
+            out = _convert(name, value, q, dim, dimension)
     if not math.isfinite(out):
         raise UnitError(name, f"must be finite, got {value!r}")
+    return out
+
+
+def _convert(name, value, q, dim: Dimension, dimension: str) -> float:
+    import pint
+
+    units = f"{q.units:~}".replace(" ", "")
+    power = angle_power(q)
+    want = _expected_angle_power(dim, dimension)
+    target = dim.si if dim.si else "dimensionless"
+    if dimension == "frequency" and power == 1:
+        # angular frequency (rad/s, rpm, turn/s): f = omega / 2 pi, stated, not silent
+        try:
+            return float(q.to("rad/s").magnitude) / _TWO_PI
+        except pint.errors.DimensionalityError:
+            raise UnitError(name, f"must be a {dim.name}, got {units!r} (from {value!r})") \
+                from None
+    try:
+        out = float(q.to(target).magnitude)
+    except pint.errors.DimensionalityError:
+        raise UnitError(name, f"must be a {dim.name}, got {units!r} (from {value!r})") from None
+    if power != want:
+        if dim.per_angle:
+            raise UnitError(
+                name,
+                f"must be a {dim.name} with an explicit angle unit "
+                f"(e.g. '600 lbf/deg' or '{dim.si}'), got {value!r}",
+            )
+        if want == 1:
+            raise UnitError(name, f"must be an angle with an angle unit (e.g. '2 deg' or "
+                                  f"'0.03 rad'), got {value!r}")
+        raise UnitError(name, f"must be a {dim.name} without an angle unit, got {value!r}")
     return out
 
 

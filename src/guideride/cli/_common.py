@@ -87,7 +87,7 @@ def _clean(obj):
     if isinstance(obj, (np.floating, float)):
         v = float(obj)
         if not math.isfinite(v):
-            raise GuiderideError(f"internal error: non-finite number {v} in output")
+            raise RuntimeError(f"internal error: non-finite number {v} in output")
         return v
     if isinstance(obj, np.integer):
         return int(obj)
@@ -139,8 +139,29 @@ def warn(msg: str) -> None:
     click.echo(f"warning: {msg}", err=True)
 
 
+def _one_line(msg) -> str:
+    """A message as one line (the stderr contract)."""
+    return " ".join(str(msg).split())
+
+
 def run_main(group, argv=None) -> int:
-    """Run the click group with the project's exit-status contract."""
+    """Run the click group with the project's exit-status contract.
+
+    Parameters
+    ----------
+    group : click.Group
+        The ``guideride`` group.
+    argv : list of str, optional
+        Arguments (default ``sys.argv[1:]``).
+
+    Returns
+    -------
+    int
+        0 on success; 2 for bad input (a usage error or a
+        :class:`~guideride.errors.GuiderideError`: one line on stderr naming
+        the parameter, no traceback); 1 for any other failure.
+    """
+    no_args_help = getattr(click.exceptions, "NoArgsIsHelpError", None)
     try:
         group.main(args=argv, prog_name="guideride", standalone_mode=False)
     except click.exceptions.Abort:
@@ -149,22 +170,22 @@ def run_main(group, argv=None) -> int:
     except click.exceptions.Exit as exc:
         return int(exc.exit_code or 0)
     except click.ClickException as exc:
+        if no_args_help is not None and isinstance(exc, no_args_help):
+            click.echo(exc.ctx.get_help() if exc.ctx is not None else exc.format_message())
+            return 0
         # usage errors (exit 2) and BadInput
-        click.echo(f"guideride: error: {exc.format_message()}", err=True)
-        return 2 if exc.exit_code == 2 else exc.exit_code
-    except (GuiderideError, ValueError, TypeError) as exc:
-        if isinstance(exc, GuiderideError) or type(exc).__module__.startswith("guideride"):
-            click.echo(f"guideride: error: {exc}", err=True)
-            return 2
-        click.echo(f"guideride: failed: {type(exc).__name__}: {exc}", err=True)
-        return 1
+        click.echo(f"guideride: error: {_one_line(exc.format_message())}", err=True)
+        return 2 if exc.exit_code == 2 else (exc.exit_code or 1)
+    except GuiderideError as exc:
+        click.echo(f"guideride: error: {_one_line(exc)}", err=True)
+        return 2
     except KeyboardInterrupt:
         click.echo("guideride: interrupted", err=True)
         return 1
     except BrokenPipeError:  # pragma: no cover
         return 1
     except Exception as exc:  # noqa: BLE001 - the contract: exit 1 with a message
-        click.echo(f"guideride: failed: {type(exc).__name__}: {exc}", err=True)
+        click.echo(f"guideride: failed: {type(exc).__name__}: {_one_line(exc)}", err=True)
         return 1
     return 0
 

@@ -17,7 +17,11 @@ from ._common import atomic_write, echo_json, resolve_vehicle, shared, vehicle_o
 @click.option("--out", "out_file", type=click.Path(dir_okay=False), default=None,
               help="Write the TOML to a file instead of stdout.")
 def params_cmd(params_file, preset_name, speed, ell, dof, out_file):
-    """Print the resolved parameter set as a TOML parameter file (SI with units)."""
+    """Print the resolved parameter set as a TOML parameter file.
+
+    The output is in SI with units and preset = "none"; read back
+    (--params FILE) it gives the identical set.
+    """
     p = resolve_vehicle(params_file, preset_name, speed, ell)
     text = dumps_toml(p)
     if out_file:
@@ -29,19 +33,35 @@ def params_cmd(params_file, preset_name, speed, ell, dof, out_file):
 @cli.command("modes")
 @shared
 def modes_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file):
-    """Undamped (eq. 36) and damped modes, as Tables 5-7."""
+    """Undamped and damped modes (report Tables 5, 6 and 7).
+
+    Undamped: frequencies and normalised shapes from M^-1 K (eq. 36), Table 5
+    (6-DOF) or Table 6 (--dof 4). Damped: frequency |Im lambda| and damping
+    ratio |Re lambda|/|lambda| of each complex pair of eigenvalues of A, real
+    eigenvalues as rates (Table 7). --json prints {"dof", "undamped", "damped"}.
+    """
     p = resolve_vehicle(params_file, preset_name, speed, ell)
     m = compute_modes(linearize(p, int(dof)))
     if csv_file:
         names = list(m.coordinate_names)
         rows = []
-        for u, d in zip(m.undamped, m.damped, strict=False):
-            rows.append([u.mode, u.kind, u.frequency_hz, u.omega_bar,
-                         *[u.shape[n] for n in names], d.kind, d.frequency_hz,
-                         d.damping_ratio])
-        write_csv(csv_file, ["mode", "kind", "frequency_hz", "omega_bar",
-                             *[f"shape_{n}" for n in names], "damped_kind",
-                             "damped_frequency_hz", "damping_ratio"], rows)
+        for u in m.undamped:
+            osc = u.kind == "oscillatory"
+            rows.append(["undamped", u.mode, u.kind, u.frequency_hz if osc else "",
+                         u.omega_bar if osc else "", "", "" if osc else u.rate_1_s,
+                         *[u.shape[n] for n in names]])
+        for d in m.damped:
+            osc = d.kind == "oscillatory"
+            rows.append(["damped", d.mode, d.kind, d.frequency_hz if osc else "",
+                         d.omega_bar if osc else "", d.damping_ratio if osc else "",
+                         "" if osc else d.rate_1_s, *["" for _ in names]])
+        write_csv(csv_file, ["table", "mode", "kind", "frequency_hz", "omega_bar",
+                             "damping_ratio", "rate_1_s", *[f"shape_{n}" for n in names]],
+                  rows)
+    if as_json or csv_file:
+        for a, b in m.near_pairs():
+            click.echo(f"note: undamped modes {a} and {b} lie within 1 % in frequency; "
+                       "compare their shapes as a subspace", err=True)
     if as_json:
         echo_json(m.to_dict())
     elif not csv_file:
@@ -51,7 +71,12 @@ def modes_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file):
 @cli.command("nondim")
 @shared
 def nondim_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file):
-    """The twelve non-dimensional groups (Table 3) with x* and w* (Table 4)."""
+    """The twelve non-dimensional groups (Table 3) with x* and w* (Table 4).
+
+    Defined for a front-rear symmetric vehicle (m_r = m_f, r1 = r2, n_f = n_r)
+    only. --json prints {"K3", "K4", "d1", "r", "n", "I_w", "I", "B_w", "M",
+    "C", "C_t", "V", "x_star_m", "w_star_rad_s"}.
+    """
     p = resolve_vehicle(params_file, preset_name, speed, ell)
     g = nondimensional(p).to_dict()
     if csv_file:
