@@ -13,6 +13,7 @@ Quick start::
     print(gr.modes(model))
 """
 
+from . import laws as _laws  # noqa: F401  (registers the [guidewheel] ... TOML tables)
 from .elements import ElementLaw, LinearLaw, linear_laws
 from .errors import (
     GuiderideError,

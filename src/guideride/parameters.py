@@ -182,6 +182,10 @@ class VehicleParameters:
     V: float
     ell: float
     name: str = field(default="custom", compare=False)
+    #: Element-law parameters (:class:`guideride.laws.LawParameters`) of the
+    #: TOML tables [guidewheel] ... [guideway]; ``None`` = the documented
+    #: defaults (:data:`guideride.laws.ASSUMPTIONS`).
+    laws: Any = field(default=None, repr=False)
 
     def __post_init__(self):
         for key in VEHICLE_KEYS:
@@ -203,8 +207,8 @@ class VehicleParameters:
         name : str
             Label of the result.
         base : VehicleParameters, optional
-            Keys missing from ``values`` come from ``base``. Without a base
-            every key is required.
+            Keys missing from ``values`` come from ``base`` (and its element-law
+            parameters ``laws``). Without a base every key is required.
 
         Raises
         ------
@@ -235,7 +239,7 @@ class VehicleParameters:
                 out[key] = _check(key, to_si(key, values[key], spec.dimension), values[key])
             else:
                 out[key] = getattr(base, key)
-        return cls(**out, name=name)
+        return cls(**out, name=name, laws=None if base is None else base.laws)
 
     def replace(self, **changes) -> VehicleParameters:
         """A copy with some parameters changed (numbers in SI or unit strings)."""
