@@ -1,0 +1,920 @@
+"""Reproduce the report: every table (1-8) and figure (5-19) from the public API.
+
+:func:`reproduce` writes one directory::
+
+    DIR/index.html      one self-contained page (figures embedded as PNG)
+    DIR/figures/*.png   the figures, log-log where the report is log-log
+    DIR/data/*.csv      the data of every figure; *.json of every table
+    DIR/results.json    all tables, the sensitivity study and the notes
+
+Each table sets the report's printed value (read from the package data
+``data/report_values.json``, where Table 6 and Table 7 are empty and can be
+filled in later) beside ours and their relative difference; a difference
+that ERRATA explains links to that resolution. Nothing printed is used as
+an input except where ERRATA says so (the preset's k4, b_w), and the
+rankings of the sensitivity study are computed.
+
+The directory is built in a temporary directory beside ``DIR`` and renamed
+into place at the end, so an interruption (SIGINT) leaves no partial
+``index.html``; the previous ``DIR``, if any, is kept until the new one is
+complete.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import io
+import json
+import math
+import os
+import shutil
+import sys
+import tempfile
+import time
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .errors import GuiderideError
+from .model import linearize
+from .modes import modes as compute_modes
+from .nondim import GROUPS, nondimensional
+from .parameters import VEHICLE_KEYS, VehicleParameters, airtrans
+from .sensitivity import (
+    TABLE8_FIGURES,
+    TABLE8_GROUPS,
+    VALID_BAND,
+    report_values,
+    table8_design,
+    table8_study,
+    to_netcdf,
+)
+from .units import to_si
+
+_IN = 0.0254  # [m]
+
+#: A relative difference above this is "notable" (the report prints 2-3 digits).
+NOTABLE_REL = 0.01
+#: A mode-shape entry differing by more than this is notable (two decimals printed).
+NOTABLE_SHAPE = 0.02
+
+COORDS6 = ("x_f", "x_r", "theta_f", "theta_r", "x_m", "psi")
+
+
+class ReproduceError(GuiderideError):
+    """A part of the reproduction failed (the message names the part)."""
+
+
+@dataclass
+class Settings:
+    """Resolution of the reproduction (``fast`` for tests)."""
+
+    fast: bool = False
+    n_freq: int = 2000
+    f_min: float = 0.1
+    f_max: float = 50.0
+    sim_duration: float = 2.0
+    dpi: int = 110
+
+    @classmethod
+    def make(cls, fast: bool) -> Settings:
+        if fast:
+            return cls(fast=True, n_freq=300, sim_duration=1.5, dpi=60)
+        return cls()
+
+    def frequencies(self) -> np.ndarray:
+        return np.logspace(math.log10(self.f_min), math.log10(self.f_max), self.n_freq)
+
+
+@dataclass
+class Figure:
+    number: int
+    title: str
+    caption: str
+    png: bytes
+    data_file: str
+    notes: list[str] = field(default_factory=list)
+    errata: list[str] = field(default_factory=list)
+
+
+@dataclass
+class Table:
+    number: int
+    title: str
+    columns: list[str]
+    rows: list[dict]
+    notes: list[str] = field(default_factory=list)
+    errata: list[str] = field(default_factory=list)
+
+    def to_dict(self) -> dict:
+        return {"number": self.number, "title": self.title, "columns": self.columns,
+                "rows": self.rows, "notes": self.notes, "errata": self.errata}
+
+
+# ----------------------------------------------------------------------
+# helpers
+def _rel(printed, ours):
+    if printed is None or ours is None:
+        return None
+    if printed == 0:
+        return 0.0 if ours == 0 else None
+    return (ours - printed) / abs(printed)
+
+
+def _flag(rel, errata=None, limit=NOTABLE_REL):
+    """'', 'explained' (ERRATA) or 'notable'."""
+    if rel is None or abs(rel) <= limit:
+        return ""
+    return "explained" if errata else "notable"
+
+
+def _in_unit(key: str, value_si: float, unit: str) -> float:
+    if unit == "":
+        return value_si
+    dim = VEHICLE_KEYS[key].dimension
+    return value_si / to_si(key, f"1 {unit}", dim)
+
+
+def _fig_png(fig, dpi: int) -> bytes:
+    buf = io.BytesIO()
+    fig.savefig(buf, format="png", dpi=dpi)
+    return buf.getvalue()
+
+
+def _new_fig(w=7.0, h=4.2):
+    from matplotlib.figure import Figure as MplFigure
+
+    fig = MplFigure(figsize=(w, h), layout="constrained")
+    return fig, fig.add_subplot(1, 1, 1)
+
+
+def _loglog_axes(ax, xlabel, ylabel, title):
+    ax.set_xscale("log")
+    ax.set_yscale("log")
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
+    ax.set_title(title, fontsize="medium")
+    ax.grid(True, which="both", lw=0.3, alpha=0.6)
+    ax.legend(fontsize="small")
+
+
+# ----------------------------------------------------------------------
+# tables
+def table1(p: VehicleParameters) -> Table:
+    rv = report_values()["table1"]
+    rows = []
+    for r in rv["rows"]:
+        key, unit = r["key"], r["unit"]
+        ours = _in_unit(key, getattr(p, key), unit)
+        rel = _rel(r["printed"], ours)
+        rows.append({"quantity": key, "unit": unit or "-", "printed": r["printed"],
+                     "ours": ours, "rel_diff": rel, "also_printed": r.get("also_printed"),
+                     "note": r.get("note", ""), "errata": r.get("errata"),
+                     "flag": _flag(rel, r.get("errata"))})
+    return Table(1, rv["title"], ["quantity", "unit", "printed", "ours", "rel_diff", "note"],
+                 rows, notes=["Ours are the airtrans preset (guideride.airtrans()), "
+                              "converted to the report's units."])
+
+
+def table2(p: VehicleParameters) -> Table:
+    rv = report_values()["table2"]
+    model = linearize(p, dof=6)
+    scale = dict(zip(model.coordinate_names, model.normalization(), strict=True))
+    rows = [{"variable": k, "printed": rv["printed_definitions"][k],
+             "used": rv["used_definitions"][k], "scale_si": 1.0 / scale[k],
+             "errata": rv["errata"] if rv["printed_definitions"][k] !=
+             rv["used_definitions"][k] else None} for k in COORDS6]
+    return Table(2, rv["title"], ["variable", "printed", "used", "scale_si"], rows,
+                 notes=["scale_si: the physical size of one normalised unit [m or rad]."],
+                 errata=[rv["errata"]])
+
+
+def table3(p: VehicleParameters) -> Table:
+    rv = report_values()["table3"]["definitions"]
+    g = nondimensional(p).groups()
+    rows = [{"group": k, "printed_definition": rv.get(k), "definition": GROUPS[k],
+             "ours": g[k]} for k in GROUPS]
+    return Table(3, report_values()["table3"]["title"],
+                 ["group", "printed_definition", "definition", "ours"], rows,
+                 notes=["Table 3 prints definitions only; the values are Table 4's."])
+
+
+def table4(p: VehicleParameters) -> Table:
+    rv = report_values()["table4"]
+    g = nondimensional(p)
+    errs, notes = rv["errata"], rv["notes"]
+    rows = []
+    for k, printed in rv["groups"].items():
+        ours = getattr(g, k)
+        rel = _rel(printed, ours)
+        rows.append({"quantity": k, "unit": "-", "printed": printed, "ours": ours,
+                     "rel_diff": rel, "note": notes.get(k, ""), "errata": errs.get(k),
+                     "flag": _flag(rel, errs.get(k) or (k == "V"))})
+    for k, val_si, unit_si in (("x_star", g.x_star_m, _IN), ("w_star", g.w_star_rad_s, 1.0)):
+        printed = rv[k]["printed"]
+        ours = val_si / unit_si
+        rel = _rel(printed, ours)
+        rows.append({"quantity": k, "unit": rv[k]["unit"], "printed": printed, "ours": ours,
+                     "rel_diff": rel, "note": notes.get(k, ""), "errata": errs.get(k),
+                     "flag": _flag(rel, errs.get(k))})
+    # V-bar: 0.20 printed to two digits; the difference is rounding (Table 8: 0.203)
+    for r in rows:
+        if r["quantity"] == "V":
+            r["errata"] = "xstar"
+            r["flag"] = _flag(r["rel_diff"], "xstar")
+    return Table(4, rv["title"], ["quantity", "unit", "printed", "ours", "rel_diff", "note"],
+                 rows)
+
+
+def _match_sign(ours: np.ndarray, printed: list) -> np.ndarray:
+    pr = np.array([np.nan if v is None else v for v in printed], dtype=float)
+    ok = np.isfinite(pr)
+    if ok.any() and float(np.dot(ours[ok], pr[ok])) < 0:
+        return -ours
+    return ours
+
+
+def table5(p: VehicleParameters) -> Table:
+    from scipy.linalg import subspace_angles
+
+    rv = report_values()["table5"]
+    m = compute_modes(linearize(p, dof=6))
+    rows = []
+    ours_shapes, printed_shapes = {}, {}
+    for pm, um in zip(rv["modes"], m.undamped, strict=True):
+        ours = np.array([um.shape[c] for c in COORDS6])
+        ref = pm["shape_errata"] or pm["shape"]
+        ours = _match_sign(ours, ref)
+        ours_shapes[pm["mode"]] = ours
+        printed_shapes[pm["mode"]] = ref
+        for q, printed, ours_v in (("omega_bar", pm["omega_bar"], um.omega_bar),
+                                   ("f_hz", pm["f_hz"], um.frequency_hz)):
+            rel = _rel(printed, ours_v)
+            rows.append({"mode": pm["mode"], "quantity": q, "printed": printed,
+                         "printed_errata": None, "ours": ours_v, "rel_diff": rel,
+                         "diff": None, "errata": None, "flag": _flag(rel)})
+        for j, c in enumerate(COORDS6):
+            printed = pm["shape"][j]
+            fixed = pm["shape_errata"][j] if pm["shape_errata"] else printed
+            diff = None if fixed is None else float(ours[j] - fixed)
+            err = pm.get("errata") if (fixed != printed or
+                                       (pm["mode"] == 6 and c == "psi")) else None
+            flag = "" if diff is None or abs(diff) <= NOTABLE_SHAPE else (
+                "explained" if err else "notable")
+            if pm["mode"] in (5, 6) and flag == "notable":
+                flag = "explained"
+                err = "u6"
+            rows.append({"mode": pm["mode"], "quantity": f"shape {c}", "printed": printed,
+                         "printed_errata": fixed if fixed != printed else None,
+                         "ours": float(ours[j]), "rel_diff": None, "diff": diff,
+                         "errata": err, "flag": flag})
+    # modes 5 and 6 lie 0.3 % apart: compare the pair as a subspace
+    P = np.array([printed_shapes[5], printed_shapes[6]], dtype=float).T
+    Q = np.array([ours_shapes[5], ours_shapes[6]]).T
+    ang = np.degrees(subspace_angles(P, Q))
+    notes = [
+        "Frequencies: relative difference; shapes: difference (ours - printed), since many "
+        "printed entries are 0.00. Printed shapes are as OCR read them; 'printed_errata' "
+        "gives ERRATA's reading where it differs. Our shapes are scaled so that the "
+        "largest entry is +1, with the overall sign of the printed shape.",
+        f"Modes 5-6 (0.3 % apart) compared as a subspace: principal angles "
+        f"{ang.max():.2f} deg and {ang.min():.2f} deg between the printed (ERRATA) pair "
+        "and ours.",
+        "Mode 3: OCR lost the first and last entries of u3.",
+    ]
+    return Table(5, rv["title"], ["mode", "quantity", "printed", "printed_errata", "ours",
+                                  "rel_diff", "diff"], rows, notes=notes,
+                 errata=["shape-typos", "u6", "table2"])
+
+
+def table6(p: VehicleParameters) -> Table:
+    rv = report_values()["table6"]
+    m = compute_modes(linearize(p, dof=4))
+    coords = rv["coordinates"]
+    rows = []
+    for pm, um in zip(rv["modes"], m.undamped, strict=True):
+        for q, ours_v in (("omega_bar", um.omega_bar), ("f_hz", um.frequency_hz)):
+            rel = _rel(pm[q], ours_v)
+            rows.append({"mode": pm["mode"], "quantity": q, "printed": pm[q], "ours": ours_v,
+                         "rel_diff": rel, "flag": _flag(rel)})
+        for j, c in enumerate(coords):
+            printed = pm["shape"][j] if pm["shape"] else None
+            diff = None if printed is None else um.shape[c] - printed
+            rows.append({"mode": pm["mode"], "quantity": f"shape {c}", "printed": printed,
+                         "ours": um.shape[c], "rel_diff": None, "diff": diff,
+                         "flag": "" if diff is None or abs(diff) <= NOTABLE_SHAPE
+                         else "notable"})
+    return Table(6, rv["title"], ["mode", "quantity", "printed", "ours", "rel_diff"], rows,
+                 notes=[f"Printed values: {rv['status']}; the printed column is read from "
+                        "the package data and can be filled in later."],
+                 errata=[rv["errata"]])
+
+
+def table7(p: VehicleParameters) -> Table:
+    rv = report_values()["table7"]
+    rows = []
+    for dof, key in ((6, "six_dof"), (4, "four_dof")):
+        m = compute_modes(linearize(p, dof=dof))
+        for pm, dm in zip(rv[key], m.damped, strict=False):
+            for q, ours_v in (("omega_bar", dm.omega_bar), ("f_hz", dm.frequency_hz),
+                              ("zeta", dm.damping_ratio)):
+                rel = _rel(pm[q], ours_v)
+                rows.append({"dof": dof, "mode": pm["mode"], "quantity": q,
+                             "printed": pm[q], "ours": ours_v, "rel_diff": rel,
+                             "flag": _flag(rel)})
+    fs = nondimensional(p).w_star_rad_s / (2 * math.pi)
+    return Table(7, rv["title"], ["dof", "mode", "quantity", "printed", "ours", "rel_diff"],
+                 rows, notes=[f"Printed values: {rv['status']}; the printed column is read "
+                              "from the package data and can be filled in later.",
+                              f"f* = w*/(2 pi) = {fs:.3f} Hz (printed 2.77 Hz)."])
+
+
+def table8(study) -> Table:
+    rv = report_values()["table8"]
+    rows = []
+    for r in rv["rows"]:
+        g = r["group"]
+        met = study.metrics[g]
+        rel = _rel(r["nominal"], met["nominal"])
+        errata = "per-tyre" if g == "C_t" else ("xstar" if g == "V" else None)
+        rows.append({
+            "group": g, "figure": TABLE8_FIGURES[g], "printed_nominal": r["nominal"],
+            "ours_nominal": met["nominal"], "rel_diff": rel, "low": r["low"],
+            "high": r["high"],
+            "rms_ratio_low": met["low"]["rms_ratio"], "rms_ratio_high": met["high"]["rms_ratio"],
+            "rms_ratio_normalized_low": met["low"]["rms_ratio_normalized"],
+            "rms_ratio_normalized_high": met["high"]["rms_ratio_normalized"],
+            "db_change_low": met["low"]["db_change"], "db_change_high": met["high"]["db_change"],
+            "effect_rms": met["effect"]["rms_ratio"], "effect_db": met["effect"]["db_change"],
+            "errata": errata, "flag": _flag(rel, errata)})
+    return Table(8, rv["title"], ["group", "figure", "printed_nominal", "ours_nominal",
+                                  "rel_diff", "low", "high", "rms_ratio_low",
+                                  "rms_ratio_high", "db_change_low", "db_change_high",
+                                  "effect_rms", "effect_db"], rows,
+                 notes=["Nominal: the airtrans preset's computed groups (C_t-bar 8.95, not "
+                        "the printed 8.86). Low/high: Table 8's printed values, used as "
+                        "inputs. rms_ratio: RMS over 0.5-8 Hz against nominal at fixed A; "
+                        "db_change: mean |10 log10(P/P_nominal)| over 0.5-8 Hz (log-spaced "
+                        "points) of the normalised spectra."])
+
+
+# ----------------------------------------------------------------------
+# figures
+def _fr(model, f, outputs=("acceleration",)):
+    from .frequency import frequency_response
+
+    return frequency_response(model, f, outputs=outputs)
+
+
+def _g_sidewall(model, f):
+    from .frequency import sidewall_response
+
+    r = sidewall_response(model, f, ell=model.ell, walls="one")
+    return np.asarray(r.H).reshape(len(f), -1)[:, 0]
+
+
+def figure5(p: VehicleParameters, s: Settings) -> tuple[Figure, dict]:
+    from . import profiles
+    from .model import NonlinearModel
+    from .simulate import simulate
+
+    ell = 48 * _IN
+    pe = p.replace(ell=ell)
+    step = profiles.step(0.25 * _IN)
+    lin = simulate(linearize(pe, dof=6, ell=ell), step, duration=s.sim_duration)
+    nl = simulate(NonlinearModel(pe, dof=6), step, duration=s.sim_duration)
+    t_l, y_l = np.asarray(lin.t), np.asarray(lin.y)
+    t_n, y_n = np.asarray(nl.t), np.asarray(nl.y)
+    fig, ax = _new_fig()
+    ax.plot(t_l, y_l, label="linear model")
+    ax.plot(t_n, y_n, "--", label="nonlinear model (default element laws)")
+    ax.axvline(p.tau, color="k", lw=0.6, ls=":", label=f"rear guidewheels reach step "
+               f"(2 d1/V = {p.tau:.2f} s)")
+    ax.set_xlabel("time t [s]")
+    ax.set_ylabel("lateral acceleration y [m/s$^2$]")
+    ax.set_title("Figure 5. Response to a 0.25 in step in both walls, "
+                 "l = 48 in, V = 25 ft/s", fontsize="medium")
+    ax.grid(True, lw=0.3)
+    ax.legend(fontsize="small")
+    n = min(len(t_l), len(t_n))
+    data = {"columns": ["t_s", "y_linear_m_s2", "y_nonlinear_m_s2"],
+            "rows": np.column_stack([t_l[:n], y_l[:n], np.interp(t_l[:n], t_n, y_n)])}
+    i = int(np.argmax(np.abs(y_l)))
+    notes = [f"Linear: largest |y| = {abs(y_l[i]):.3f} m/s^2 at t = {t_l[i]:.3f} s.",
+             "The nonlinear element laws' break points are not printed in the report "
+             "(Figures 2-4); the curve uses the package's documented default laws."]
+    return Figure(5, "Step response, linear and nonlinear",
+                  "Lateral acceleration 48 in ahead of the vehicle centre for a 0.25 in "
+                  "step in both walls at 25 ft/s (Figure 5).", _fig_png(fig, s.dpi),
+                  "figure05.csv", notes, ["figures-2-4", "delay"]), data
+
+
+def figure6(p, s):
+    f = s.frequencies()
+    cols, data = ["f_hz"], [f]
+    fig, ax = _new_fig()
+    for ell_in in (0, 48):
+        m = linearize(p, dof=6, ell=ell_in * _IN)
+        H = np.asarray(_fr(m, f).H).reshape(len(f), -1, 4)[:, 0, :]
+        for k, name in ((0, "G1"), (2, "G3")):
+            a = np.abs(H[:, k])
+            ls = "-" if name == "G1" else "--"
+            ax.plot(f, a, ls, label=f"|{name}|, l = {ell_in} in")
+            cols.append(f"abs_{name}_l{ell_in}in_1_s2")
+            data.append(a)
+    _loglog_axes(ax, "frequency f [Hz]", "|G| [(m/s$^2$)/m]",
+                 "Figure 6. |G1|, |G3| (6-DOF), vehicle centre and 48 in ahead")
+    return Figure(6, "Transfer functions G1 and G3",
+                  "Magnitudes of G1 (front guidewheel) and G3 (rear) to the lateral "
+                  "acceleration at l = 0 and l = 48 in, 6-DOF (Figure 6).",
+                  _fig_png(fig, s.dpi), "figure06.csv",
+                  ["At l = 0, |G3| = |G1| exactly for this front-rear symmetric vehicle "
+                   "(ERRATA: G3 = +G1, not -G1), so the two l = 0 curves overlap."],
+                  ["g3"]), {"columns": cols, "rows": np.column_stack(data)}
+
+
+def _sidewall_figure(number, p, s, dof, ell_in):
+    f = s.frequencies()
+    m = linearize(p, dof=dof, ell=ell_in * _IN)
+    G = np.abs(_g_sidewall(m, f))
+    cols, data = ["f_hz", f"abs_G_{dof}dof_1_s2"], [f, G]
+    fig, ax = _new_fig()
+    ax.plot(f, G, label=f"|G|, {dof}-DOF")
+    if dof == 4:
+        G6 = np.abs(_g_sidewall(linearize(p, dof=6, ell=ell_in * _IN), f))
+        ax.plot(f, G6, ":", lw=0.8, color="0.4", label="|G|, 6-DOF (for comparison)")
+        cols.append("abs_G_6dof_1_s2")
+        data.append(G6)
+    tau = p.tau
+    where = "vehicle centre" if ell_in == 0 else f"{ell_in} in ahead of centre"
+    _loglog_axes(ax, "frequency f [Hz]", "|G| [(m/s$^2$)/m]",
+                 f"Figure {number}. |G| = |G1 + G3 exp(-j w 2 d1/V)|, {where}, {dof}-DOF")
+    notes = [f"Kinematic delay tau = 2 d1/V = {tau:.3f} s: peaks near f = k/tau, "
+             f"anti-resonances near (k + 1/2)/tau (spacing {1 / tau:.3f} Hz)."]
+    if ell_in == 0:
+        notes.append("At l = 0 the anti-resonances are exact zeros (G = G1 (1 + e^{-j w "
+                     "tau})) for this symmetric vehicle.")
+    return Figure(number, f"Sidewall transfer function, {dof}-DOF, l = {ell_in} in",
+                  f"Magnitude ratio of the acceleration at the {where} to the input of one "
+                  f"sidewall, {dof}-DOF (Figure {number}).", _fig_png(fig, s.dpi),
+                  f"figure{number:02d}.csv", notes, ["delay", "g3"]), {
+        "columns": cols, "rows": np.column_stack(data)}
+
+
+def _spectrum_figure(number, p, s, preset, measured=None):
+    from .roughness import roughness_preset
+    from .spectra import acceleration_spectrum
+
+    f = s.frequencies()
+    rough = roughness_preset(preset)
+    m = linearize(p, dof=6, ell=0.0)
+    spec = acceleration_spectrum(m, rough, f)
+    norm = rough.normalization(p.V)
+    pn = np.asarray(spec.psd, dtype=float).reshape(len(f)) / norm
+    label = "P_y/(A V)" if rough.exponent == 2 else "P_y/(K V^1.8)"
+    cols, data = ["f_hz", "psd_normalized"], [f, pn]
+    fig, ax = _new_fig()
+    ax.plot(f, pn, label=f"predicted {label}, 6-DOF, l = 0")
+    notes = [f"Roughness: {rough.describe()}.",
+             f"Normalisation {label}: {norm:.4g} (SI) at V = {p.V:.3f} m/s.",
+             "The report's measured spectra (Healey 1976) are not available; they are "
+             "not drawn."]
+    extra = {}
+    band = VALID_BAND
+    rms = float(spec.rms(*band))
+    notes.append(f"RMS over {band[0]}-{band[1]} Hz with this roughness: {rms:.4g} m/s^2.")
+    if measured is not None:
+        from .measured import calibrate
+
+        meas = measured
+        if measured.get("calibrate_at_hz"):
+            meas_obj = calibrate(measured["data"], f, pn * norm,
+                                 at_hz=measured["calibrate_at_hz"])
+        else:
+            meas_obj = measured["data"]
+        mn = meas_obj.psd / norm
+        ax.plot(meas_obj.f_hz, mn, color="C3", lw=0.9, label=f"measured: {meas_obj.label}")
+        notes.append(f"Measured overlay: {meas_obj.label} ({meas_obj.source}); "
+                     + (meas_obj.calibration or "not calibrated (as measured)") + ".")
+        extra = {"measured": {"label": meas_obj.label, "f_hz": meas_obj.f_hz,
+                              "psd_normalized": mn, "calibration": meas_obj.calibration}}
+        _ = meas
+    ylab = ("P_y/(A V) [s$^{-2}$]" if rough.exponent == 2 else "P_y/(K V$^{1.8}$) "
+            "[s$^{-1.2}$]")
+    _loglog_axes(ax, "frequency f [Hz]", ylab,
+                 f"Figure {number}. Normalised acceleration spectrum, vehicle centre")
+    inp = "A V/f^2 (eqs. 49-50)" if rough.exponent == 2 else "K V^1.8/f^2.8 (eqs. 52-54)"
+    return Figure(number, f"Normalised output spectrum {label}",
+                  f"Normalised autospectral density of the predicted acceleration at the "
+                  f"vehicle centre, input {inp} "
+                  f"(Figure {number}).", _fig_png(fig, s.dpi), f"figure{number:02d}.csv",
+                  notes, ["eq50", "AV", "measured"]), {"columns": cols,
+                                                       "rows": np.column_stack(data), **extra}
+
+
+def _sensitivity_figure(group, study, s):
+    ds = study.dataset
+    f = ds["frequency_hz"].values
+    par = [str(x) for x in ds["parameter"].values]
+    lev = [str(x) for x in ds["level"].values]
+    val = ds["value"].values
+    pn = ds["psd_normalized"].values
+    number = TABLE8_FIGURES[group]
+    fig, ax = _new_fig()
+    cols, data = ["f_hz"], [f]
+    order = [0] + [i for i in range(len(par)) if par[i] == group]
+    for i in order:
+        if i == 0:
+            lab = f"nominal {group} = {study.nominal_groups[group]:.4g}"
+            name = "nominal"
+        else:
+            lab = f"{lev[i]} {group} = {val[i]:.4g}"
+            name = lev[i]
+        ax.plot(f, pn[i], "-" if i == 0 else "--", label=lab)
+        cols.append(f"psd_normalized_{name}")
+        data.append(pn[i])
+    ax.axvspan(*VALID_BAND, color="0.9", zorder=0, label="metric band 0.5-8 Hz")
+    _loglog_axes(ax, "frequency f [Hz]", "P_y/(A V) [s$^{-2}$]",
+                 f"Figure {number}. Normalised spectrum at vehicle centre, varying {group}")
+    e = study.metrics[group]["effect"]
+    notes = [f"Effect over 0.5-8 Hz: RMS deviation factor {e['rms_ratio']:.3f} (fixed A), "
+             f"{e['rms_ratio_normalized']:.3f} (normalised); mean |change| of the log "
+             f"spectrum {e['db_change']:.2f} dB."]
+    if group == "V":
+        notes.append("Changing V-bar moves the kinematic resonances (tau = 2 d1/V), so the "
+                     "exact zeros at l = 0 move too; the dB metric near them depends on the "
+                     "frequency grid.")
+    return Figure(number, f"Sensitivity to {group}",
+                  f"Normalised autospectral density of the output at vehicle centre with "
+                  f"A V/f^2 input for various values of {group} (Figure {number}, Table 8).",
+                  _fig_png(fig, s.dpi), f"figure{number:02d}.csv", notes), {
+        "columns": cols, "rows": np.column_stack(data)}
+
+
+# ----------------------------------------------------------------------
+# HTML
+_CSS = """
+body{font-family:system-ui,sans-serif;max-width:1100px;margin:2em auto;padding:0 1em;
+color:#222;line-height:1.4}
+table{border-collapse:collapse;margin:0.5em 0 1em;font-size:0.85em}
+td,th{border:1px solid #bbb;padding:2px 6px;text-align:right}
+th{background:#eee}td.t{text-align:left}
+tr.notable td{background:#fdd}tr.explained td{background:#ffe9b3}
+figure{margin:1em 0}figcaption{font-size:0.9em}img{max-width:100%}
+.note{font-size:0.9em;color:#444}.ok{color:#060}.bad{color:#a00}
+"""
+
+
+def _fmt(v):
+    if v is None:
+        return ""
+    if isinstance(v, float):
+        if not math.isfinite(v):
+            return ""
+        if v != 0 and (abs(v) >= 1e5 or abs(v) < 1e-3):
+            return f"{v:.4g}"
+        return f"{v:.4g}"
+    return html.escape(str(v))
+
+
+def _rel_fmt(v):
+    return "" if v is None else f"{100 * v:+.2f} %"
+
+
+def _errata_link(key):
+    return f'<a href="#errata-{html.escape(key)}">ERRATA: {html.escape(key)}</a>'
+
+
+def _table_html(t: Table) -> str:
+    out = [f'<h3 id="table{t.number}">Table {t.number}. {html.escape(t.title)}</h3>']
+    cols = t.columns + ["errata"]
+    out.append("<table><tr>" + "".join(f"<th>{html.escape(c)}</th>" for c in cols) +
+               "</tr>")
+    for r in t.rows:
+        cls = r.get("flag", "")
+        cells = []
+        for c in t.columns:
+            v = r.get(c)
+            if c in ("rel_diff",):
+                cells.append(f"<td>{_rel_fmt(v)}</td>")
+            elif isinstance(v, str):
+                cells.append(f'<td class="t">{html.escape(v)}</td>')
+            else:
+                cells.append(f"<td>{_fmt(v)}</td>")
+        cells.append(f'<td class="t">{_errata_link(r["errata"]) if r.get("errata") else ""}'
+                     "</td>")
+        out.append(f'<tr class="{cls}">' + "".join(cells) + "</tr>")
+    out.append("</table>")
+    for n in t.notes:
+        out.append(f'<p class="note">{html.escape(n)}</p>')
+    if t.errata:
+        out.append('<p class="note">See ' + ", ".join(_errata_link(e) for e in t.errata)
+                   + ".</p>")
+    return "\n".join(out)
+
+
+def _figure_html(fg: Figure) -> str:
+    b64 = base64.b64encode(fg.png).decode("ascii")
+    parts = [f'<h3 id="figure{fg.number}">Figure {fg.number}. {html.escape(fg.title)}</h3>',
+             f'<figure><img alt="Figure {fg.number}" src="data:image/png;base64,{b64}">',
+             f"<figcaption>{html.escape(fg.caption)} Data: "
+             f'<code>data/{html.escape(fg.data_file)}</code>, image: '
+             f"<code>figures/figure{fg.number:02d}.png</code>.</figcaption></figure>"]
+    parts += [f'<p class="note">{html.escape(n)}</p>' for n in fg.notes]
+    if fg.errata:
+        parts.append('<p class="note">See ' + ", ".join(_errata_link(e) for e in fg.errata)
+                     + ".</p>")
+    return "\n".join(parts)
+
+
+def _sensitivity_html(study) -> str:
+    comp = study.comparison()
+    concl = report_values()["table8"]["conclusion"]
+    names = {"rms_ratio": "RMS ratio, fixed A (deviation factor)",
+             "rms_ratio_normalized": "RMS ratio, normalised P_y/(A V) (deviation factor)",
+             "db_change": "mean |change| of log spectrum, normalised [dB]",
+             "db_change_fixed_A": "mean |change| of log spectrum, fixed A [dB]"}
+    out = ['<h2 id="sensitivity">Sensitivity rankings (computed)</h2>',
+           f'<p>The report concludes: <em>{html.escape(concl["text"])}</em></p>',
+           "<table><tr><th>metric</th><th>ranking (largest effect first)</th>"
+           "<th>effects</th><th>against the report</th></tr>"]
+    for m, c in comp.items():
+        eff = ", ".join(f"{g}: {c['effects'][g]:.3g}" for g in c["ranking"])
+        cls = "ok" if c["top3_matches_report"] else "bad"
+        out.append(f'<tr><td class="t">{html.escape(names.get(m, m))}</td>'
+                   f'<td class="t">{" &gt; ".join(c["ranking"])}</td>'
+                   f'<td class="t">{html.escape(eff)}</td>'
+                   f'<td class="t {cls}">{html.escape(c["statement"])}</td></tr>')
+    out.append("</table>")
+    out.append(f'<p class="note">{html.escape(_sensitivity_explanation(study))}</p>')
+    return "\n".join(out)
+
+
+def _sensitivity_explanation(study) -> str:
+    """Why a metric may disagree with the report (computed, not written in)."""
+    comp = study.comparison()
+    parts = []
+    for m in ("rms_ratio", "db_change"):
+        if not comp[m]["top3_matches_report"]:
+            parts.append(m)
+    base = ("Each group's effect is the larger of its low and high cases. The perturbations "
+            "of Table 8 are not of equal size (V-bar is tripled, K4-bar multiplied by 2.7, "
+            "B_w-bar changed by 30 %), so a ranking compares the report's chosen cases, not "
+            "per-unit sensitivities. ")
+    if parts:
+        return base + (f"Under {', '.join(parts)} the computed top three differ from the "
+                       "report's r, n, V: the report judged by eye from log-log plots over "
+                       "its whole frequency range, while these metrics weigh only 0.5-8 Hz; "
+                       "the page reports the computed ranking as it is.")
+    return base + "Under both headline metrics the computed top three are the report's."
+
+
+def _index_html(tables, figures, study, summary, notes) -> str:
+    toc = " ".join(f'<a href="#table{t.number}">T{t.number}</a>' for t in tables) + " | " + \
+        " ".join(f'<a href="#figure{f.number}">F{f.number}</a>' for f in figures)
+    errata = report_values()["errata"]
+    body = [
+        "<!DOCTYPE html><html lang='en'><head><meta charset='utf-8'>",
+        "<title>guideride: Smith &amp; Tsao (1976) reproduced</title>",
+        f"<style>{_CSS}</style></head><body>",
+        "<h1>A Lateral Steering Dynamics Model for the Dallas/Fort Worth AIRTRANS "
+        "(Smith &amp; Tsao 1976), reproduced</h1>",
+        f'<p class="note">{html.escape(summary["generated"])}</p>',
+        f"<p>{toc} | <a href='#sensitivity'>rankings</a> | <a href='#errata'>errata</a> | "
+        "<a href='#nonumbers'>no numbers</a></p>",
+        "<h2>Summary</h2><ul>",
+        f"<li>{summary['compared']} printed numeric cells compared; "
+        f"{summary['notable_explained']} differ by more than 1 % (shapes: 0.02) and are "
+        f"explained by ERRATA; {summary['notable_unexplained']} differ and are not.</li>",
+    ]
+    for item in summary["unexplained_cells"]:
+        body.append(f"<li class='bad'>Not explained: {html.escape(item)}</li>")
+    body.append("</ul>")
+    body.append(_sensitivity_html(study))
+    body.append("<h2>Tables</h2>")
+    body += [_table_html(t) for t in tables]
+    body.append("<h2>Figures</h2>")
+    body += [_figure_html(f) for f in figures]
+    body.append('<h2 id="nonumbers">Where the report gives no numbers</h2><ul>')
+    body += [f"<li>{html.escape(n)}</li>" for n in notes]
+    body.append("</ul>")
+    body.append('<h2 id="errata">Errata and their resolutions</h2><dl>')
+    for k, v in errata.items():
+        body.append(f'<dt id="errata-{html.escape(k)}"><b>{html.escape(k)}</b></dt>'
+                    f"<dd>{html.escape(v)}</dd>")
+    body.append("</dl></body></html>")
+    return "\n".join(body)
+
+
+# ----------------------------------------------------------------------
+def _count(tables):
+    compared = exp = 0
+    unexplained = []
+    for t in tables:
+        for r in t.rows:
+            printed = r.get("printed", r.get("printed_nominal"))
+            if isinstance(printed, (int, float)) and not isinstance(printed, bool):
+                compared += 1
+            if r.get("flag") == "explained":
+                exp += 1
+            elif r.get("flag") == "notable":
+                q = r.get("quantity", r.get("group"))
+                mode = f"mode {r['mode']} " if "mode" in r else ""
+                unexplained.append(f"Table {t.number}: {mode}{q}: printed {r.get('printed')}, "
+                                   f"ours {_fmt(r.get('ours'))}")
+    return compared, exp, unexplained
+
+
+def _json_default(o):
+    if isinstance(o, np.ndarray):
+        return o.tolist()
+    if isinstance(o, (np.floating, np.integer)):
+        return o.item()
+    raise TypeError(type(o).__name__)
+
+
+def _clean_nan(obj):
+    if isinstance(obj, dict):
+        return {k: _clean_nan(v) for k, v in obj.items()}
+    if isinstance(obj, (list, tuple)):
+        return [_clean_nan(v) for v in obj]
+    if isinstance(obj, float) and not math.isfinite(obj):
+        return None
+    return obj
+
+
+def _write_csv(path: Path, columns, rows) -> None:
+    rows = np.asarray(rows, dtype=float)
+    with open(path, "w", encoding="utf-8", newline="") as fh:
+        fh.write(",".join(columns) + "\n")
+        for r in rows:
+            fh.write(",".join(repr(float(x)) for x in r) + "\n")
+
+
+@dataclass
+class ReproduceResult:
+    out_dir: Path
+    seconds: float
+    tables: list
+    figures: list
+    study: object
+    summary: dict
+
+
+def reproduce(out_dir, *, fast: bool = False, measured=None,
+              calibrate_at_hz: float | None = None, params: VehicleParameters | None = None,
+              progress: bool | Callable = True) -> ReproduceResult:
+    """Reproduce every table (1-8) and figure (5-19) of the report into ``out_dir``.
+
+    Parameters
+    ----------
+    out_dir : str or Path
+        Output directory; replaced atomically when complete.
+    fast : bool
+        Fewer frequencies, a shorter simulation and smaller images (for tests).
+    measured : str, Path or MeasuredSpectrum, optional
+        A measured spectrum or time history to overlay on Figures 11-12.
+    calibrate_at_hz : float, optional
+        Scale the measured PSD to the prediction at this frequency [Hz]
+        (the report matches at 1 Hz); labelled as a calibration.
+    params : VehicleParameters, optional
+        Vehicle (default the airtrans preset).
+    progress : bool or callable
+        Progress lines on stderr (a callable gets each message).
+
+    Returns
+    -------
+    ReproduceResult
+
+    Raises
+    ------
+    ReproduceError
+        A part failed; the message names it. Nothing is left at ``out_dir``
+        (a previous report there is kept).
+    """
+    t0 = time.monotonic()
+    out_dir = Path(out_dir)
+    s = Settings.make(fast)
+    p = airtrans() if params is None else params
+
+    def say(msg):
+        if callable(progress):
+            progress(msg)
+        elif progress:
+            print(f"reproduce [{time.monotonic() - t0:5.1f} s] {msg}", file=sys.stderr,
+                  flush=True)
+
+    meas = None
+    if measured is not None:
+        from .measured import MeasuredSpectrum, load_measured
+
+        data = measured if isinstance(measured, MeasuredSpectrum) else load_measured(measured)
+        meas = {"data": data, "calibrate_at_hz": calibrate_at_hz}
+
+    out_dir.parent.mkdir(parents=True, exist_ok=True)
+    tmp = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.building-", dir=out_dir.parent))
+    done = False
+    try:
+        (tmp / "figures").mkdir()
+        (tmp / "data").mkdir()
+        tables: list[Table] = []
+        for k, fn in ((1, table1), (2, table2), (3, table3), (4, table4), (5, table5),
+                      (6, table6), (7, table7)):
+            say(f"Table {k}")
+            tables.append(_part(f"Table {k}", fn, p))
+        say("sensitivity study (Table 8, Figures 13-19)")
+        study = _part("sensitivity study", table8_study, base=p, f_hz=s.frequencies(),
+                      progress=False)
+        tables.append(_part("Table 8", table8, study))
+        figures: list[tuple[Figure, dict]] = []
+        jobs = [(5, lambda: figure5(p, s)), (6, lambda: figure6(p, s))]
+        for num, dof, ell_in in ((7, 6, 0), (8, 6, 48), (9, 4, 0), (10, 4, 48)):
+            jobs.append((num, lambda n=num, d=dof, e=ell_in: _sidewall_figure(n, p, s, d, e)))
+        jobs.append((11, lambda: _spectrum_figure(11, p, s, "airtrans-fig11", meas)))
+        jobs.append((12, lambda: _spectrum_figure(12, p, s, "airtrans-800ft", meas)))
+        for g in sorted(TABLE8_GROUPS, key=lambda g: TABLE8_FIGURES[g]):
+            jobs.append((TABLE8_FIGURES[g], lambda g=g: _sensitivity_figure(g, study, s)))
+        for num, job in jobs:
+            say(f"Figure {num}")
+            figures.append(_part(f"Figure {num}", job))
+        say("writing files")
+        for t in tables:
+            (tmp / "data" / f"table{t.number}.json").write_text(
+                json.dumps(_clean_nan(t.to_dict()), indent=1, default=_json_default),
+                encoding="utf-8")
+        for fg, data in figures:
+            (tmp / "figures" / f"figure{fg.number:02d}.png").write_bytes(fg.png)
+            _write_csv(tmp / "data" / fg.data_file, data["columns"], data["rows"])
+            if "measured" in data:
+                m = data["measured"]
+                _write_csv(tmp / "data" / f"figure{fg.number:02d}_measured.csv",
+                           ["f_hz", "psd_normalized"], np.column_stack([m["f_hz"],
+                                                                        m["psd_normalized"]]))
+        to_netcdf(study.dataset, tmp / "data" / "sensitivity.nc")
+        compared, exp, unexplained = _count(tables)
+        from . import __version__
+
+        summary = {"generated": f"guideride {__version__}, "
+                                f"{'fast' if fast else 'full'} mode, {s.n_freq} frequencies "
+                                f"{s.f_min:g}-{s.f_max:g} Hz; vehicle {p.name}",
+                   "compared": compared, "notable_explained": exp,
+                   "notable_unexplained": len(unexplained), "unexplained_cells": unexplained}
+        notes = [report_values()["errata"]["figures-2-4"],
+                 report_values()["errata"]["measured"] + " Figures 11-12 show the "
+                 "prediction only; use --measured FILE.csv to overlay a measurement.",
+                 "Figures 5-19 are curves without tables: ours are given as data "
+                 "(data/figureNN.csv) but there are no printed numbers to compare."]
+        figs = [f for f, _ in figures]
+        results = {"summary": summary, "tables": {str(t.number): t.to_dict() for t in tables},
+                   "figures": {str(f.number): {"title": f.title, "caption": f.caption,
+                                               "png": f"figures/figure{f.number:02d}.png",
+                                               "data": f"data/{f.data_file}",
+                                               "notes": f.notes, "errata": f.errata}
+                               for f in figs},
+                   "sensitivity": study.to_dict(), "notes": notes,
+                   "errata": report_values()["errata"],
+                   "settings": {"fast": s.fast, "n_freq": s.n_freq, "f_min_hz": s.f_min,
+                                "f_max_hz": s.f_max, "sim_duration_s": s.sim_duration}}
+        (tmp / "results.json").write_text(
+            json.dumps(_clean_nan(results), indent=1, default=_json_default),
+            encoding="utf-8")
+        (tmp / "index.html").write_text(_index_html(tables, figs, study, summary, notes),
+                                        encoding="utf-8")
+        _swap_into_place(tmp, out_dir)
+        done = True
+        say(f"done: {out_dir / 'index.html'}")
+        return ReproduceResult(out_dir, time.monotonic() - t0, tables, figs, study, summary)
+    finally:
+        if not done:
+            shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _part(name, fn, *args, **kwargs):
+    try:
+        return fn(*args, **kwargs)
+    except (KeyboardInterrupt, ReproduceError):
+        raise
+    except Exception as exc:  # noqa: BLE001 - name the part that failed
+        raise ReproduceError(f"{name} failed: {type(exc).__name__}: {exc}") from exc
+
+
+def _swap_into_place(tmp: Path, out_dir: Path) -> None:
+    """Rename the finished ``tmp`` to ``out_dir``; an old ``out_dir`` goes only after."""
+    old = None
+    if out_dir.exists() or out_dir.is_symlink():
+        if not out_dir.is_dir():
+            raise ReproduceError(f"--out {str(out_dir)!r} exists and is not a directory")
+        old = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.old-", dir=out_dir.parent))
+        os.rmdir(old)
+        os.replace(out_dir, old)
+    os.replace(tmp, out_dir)
+    if old is not None:
+        shutil.rmtree(old, ignore_errors=True)
+
+
+__all__ = ["reproduce", "ReproduceResult", "ReproduceError", "Settings", "table1", "table2",
+           "table3", "table4", "table5", "table6", "table7", "table8"]
+_ = (table8_design,)
