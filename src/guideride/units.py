@@ -68,7 +68,7 @@ DIMENSIONS: dict[str, Dimension] = {
     "time": Dimension("time [time]", "s"),
     "frequency": Dimension("frequency [1/time] (Hz)", "Hz"),
     "acceleration": Dimension("acceleration [length/time^2]", "m/s**2"),
-    "angle": Dimension("angle", "rad"),
+    "angle": Dimension("angle [angle]", "rad"),
     "roughness_a": Dimension("roughness constant A [length]", "m"),
 }
 
@@ -97,6 +97,11 @@ def angle_power(q) -> int:
     """
     root = q.to_root_units()
     return int(round(dict(root.unit_items()).get("radian", 0)))
+
+
+def _a(name: str) -> str:
+    """``name`` with its indefinite article."""
+    return ("an " if name[:1].lower() in "aeiou" else "a ") + name
 
 
 def _expected_angle_power(dim: Dimension, dimension: str) -> int:
@@ -185,23 +190,23 @@ def _convert(name, value, q, dim: Dimension, dimension: str) -> float:
         try:
             return float(q.to("rad/s").magnitude) / _TWO_PI
         except pint.errors.DimensionalityError:
-            raise UnitError(name, f"must be a {dim.name}, got {units!r} (from {value!r})") \
+            raise UnitError(name, f"must be {_a(dim.name)}, got {units!r} (from {value!r})") \
                 from None
     try:
         out = float(q.to(target).magnitude)
     except pint.errors.DimensionalityError:
-        raise UnitError(name, f"must be a {dim.name}, got {units!r} (from {value!r})") from None
+        raise UnitError(name, f"must be {_a(dim.name)}, got {units!r} (from {value!r})") from None
     if power != want:
         if dim.per_angle:
             raise UnitError(
                 name,
-                f"must be a {dim.name} with an explicit angle unit "
+                f"must be {_a(dim.name)} with an explicit angle unit "
                 f"(e.g. '600 lbf/deg' or '{dim.si}'), got {value!r}",
             )
         if want == 1:
             raise UnitError(name, f"must be an angle with an angle unit (e.g. '2 deg' or "
                                   f"'0.03 rad'), got {value!r}")
-        raise UnitError(name, f"must be a {dim.name} without an angle unit, got {value!r}")
+        raise UnitError(name, f"must be {_a(dim.name)} without an angle unit, got {value!r}")
     return out
 
 
