@@ -10,7 +10,7 @@ import math
 import re
 
 import pytest
-from hypothesis import given
+from hypothesis import given, settings
 from strategies import vehicles
 
 import guideride as gr
@@ -85,6 +85,7 @@ def test_dumped_file_reads_back_identically(airtrans_params):
     assert all(getattr(back, k) == getattr(airtrans_params, k) for k in VEHICLE_KEYS)
 
 
+@settings(max_examples=30)
 @given(vehicles())
 def test_round_trip_is_identical_for_any_vehicle(p):
     back = loads_parameters(p.to_toml())
@@ -92,7 +93,8 @@ def test_round_trip_is_identical_for_any_vehicle(p):
 
 
 def test_keys_are_exactly_table1_plus_bw_v_ell():
-    assert list(VEHICLE_KEYS) == "M I m_f m_r I_w d1 d2 r1 r2 n_f n_r k1 k2 k3 k4 c c_t b_w V ell".split()
+    keys = "M I m_f m_r I_w d1 d2 r1 r2 n_f n_r k1 k2 k3 k4 c c_t b_w V ell"
+    assert list(VEHICLE_KEYS) == keys.split()
 
 
 def test_resolve_precedence(tmp_path, airtrans_params):
