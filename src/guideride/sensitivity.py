@@ -103,6 +103,36 @@ def default_frequencies(n: int = 1200, fmin: float = 0.1, fmax: float = 30.0) ->
 
 # ----------------------------------------------------------------------
 # building the varied vehicles
+def classify(name: str) -> tuple[str, str]:
+    """Whether a sweep key names a group or a dimensional parameter.
+
+    Five groups share their symbol with a dimensional parameter (``V``,
+    ``M``, ``I``, ``I_w``, ``d1``). A plain name is the dimensional parameter
+    when there is one; the suffix ``_bar`` always names the group
+    (``V_bar`` is V-bar = V/(d2 w*), ``V`` the speed [m/s]). Names of groups
+    only (``K3``, ``K4``, ``r``, ``n``, ``B_w``, ``C``, ``C_t``) need no suffix.
+
+    Returns
+    -------
+    ("group", group_name) or ("dimensional", key)
+
+    Raises
+    ------
+    ParameterError
+        Neither.
+    """
+    if name.endswith("_bar") and name[:-4] in GROUPS:
+        return "group", name[:-4]
+    if name in VEHICLE_KEYS:
+        return "dimensional", name
+    if name in GROUPS:
+        return "group", name
+    raise ParameterError(
+        name, "not a vehicle parameter or non-dimensional group; allowed: "
+        f"{', '.join(VEHICLE_KEYS)} or groups {', '.join(GROUPS)} (suffix _bar for the "
+        "group where a parameter has the same name, e.g. V_bar)")
+
+
 def vary(base: VehicleParameters, changes: Mapping[str, float]) -> VehicleParameters:
     """A copy of ``base`` with parameters or non-dimensional groups changed.
 
@@ -112,7 +142,8 @@ def vary(base: VehicleParameters, changes: Mapping[str, float]) -> VehicleParame
     changes : mapping
         Keys are dimensional parameters (:data:`VEHICLE_KEYS`, values SI or
         unit strings) or groups of Table 3 (:data:`guideride.nondim.GROUPS`,
-        values [-]). Dimensional changes are applied first; the groups are
+        values [-]; see :func:`classify` for ``V`` against ``V_bar``).
+        Dimensional changes are applied first; the groups are
         then changed with the others held, and the vehicle is rebuilt at the
         base's m_f [kg], k1 [N/m] and d2 [m] (and its ell, k2).
 
@@ -123,13 +154,10 @@ def vary(base: VehicleParameters, changes: Mapping[str, float]) -> VehicleParame
     ModelError
         Groups asked of a front-rear asymmetric vehicle.
     """
-    dim = {k: v for k, v in changes.items() if k in VEHICLE_KEYS}
-    grp = {k: v for k, v in changes.items() if k in GROUPS and k not in VEHICLE_KEYS}
-    unknown = [k for k in changes if k not in dim and k not in grp]
-    if unknown:
-        raise ParameterError(
-            unknown[0], "not a vehicle parameter or non-dimensional group; allowed: "
-            f"{', '.join(VEHICLE_KEYS)} or groups {', '.join(GROUPS)}")
+    dim, grp = {}, {}
+    for k, v in changes.items():
+        kind, key = classify(k)
+        (dim if kind == "dimensional" else grp)[key] = v
     p = base.replace(**dim) if dim else base
     if grp:
         for k, v in grp.items():
@@ -150,18 +178,15 @@ def _si_values(parameters: Mapping[str, Sequence]) -> dict[str, list[float]]:
     for k, vals in parameters.items():
         if isinstance(vals, (str, bytes)) or not hasattr(vals, "__len__") or len(vals) == 0:
             raise ParameterError(k, f"needs a non-empty list of values, got {vals!r}")
-        if k in VEHICLE_KEYS:
+        kind, key = classify(k)
+        if kind == "dimensional":
             out[k] = [to_si(k, v, VEHICLE_KEYS[k].dimension) for v in vals]
-        elif k in GROUPS:
+        else:
             try:
                 out[k] = [float(v) for v in vals]
             except (TypeError, ValueError):
                 raise ParameterError(k, f"a non-dimensional group takes numbers, got "
                                         f"{list(vals)!r}") from None
-        else:
-            raise ParameterError(
-                k, "not a vehicle parameter or non-dimensional group; allowed: "
-                f"{', '.join(VEHICLE_KEYS)} or groups {', '.join(GROUPS)}")
     return out
 
 
@@ -368,23 +393,48 @@ def sweep(parameters: Mapping[str, Sequence[float]], *, base: VehicleParameters 
 
 
 def _nominal_value(base: VehicleParameters, key: str) -> float:
-    if key in VEHICLE_KEYS:
-        return float(getattr(base, key))
-    return float(getattr(nondimensional(base), key))
+    kind, name = classify(key)
+    if kind == "dimensional":
+        return float(getattr(base, name))
+    return float(getattr(nondimensional(base), name))
+
+
+def _netcdf_engine() -> str:
+    """``h5netcdf`` (NetCDF4) when its HDF5 backend is importable, else scipy (NetCDF3)."""
+    try:
+        import h5netcdf  # noqa: F401
+        import h5py  # noqa: F401
+    except ImportError:
+        return "scipy"
+    return "h5netcdf"
 
 
 def to_netcdf(ds, path) -> Path:
-    """Save a sweep (or study) dataset to NetCDF atomically (h5netcdf engine)."""
+    """Save a sweep (or study) dataset to NetCDF atomically.
+
+    Uses the h5netcdf engine (NetCDF4) when h5py is installed, otherwise
+    scipy's NetCDF3 writer (always available); both read back with
+    ``xarray.open_dataset``. The engine is stored in the ``netcdf_engine``
+    attribute.
+    """
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)
+    engine = _netcdf_engine()
     ds = ds.copy()
-    for name in list(ds.coords):  # object-dtype string coordinates -> fixed str
+    for name in list(ds.variables):  # object-dtype strings -> fixed str
         if ds[name].dtype == object:
             ds[name] = ds[name].astype(str)
+    if engine == "scipy":  # NetCDF3: no int64
+        for name in list(ds.variables):
+            if ds[name].dtype.kind in "iu":
+                ds[name] = ds[name].astype(np.int32)
+    ds.attrs = {k: (json.dumps(v) if isinstance(v, (dict, bool)) else v)
+                for k, v in ds.attrs.items()}
+    ds.attrs["netcdf_engine"] = engine
     fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
     os.close(fd)
     try:
-        ds.to_netcdf(tmp, engine="h5netcdf")
+        ds.to_netcdf(tmp, engine=engine)
         os.replace(tmp, path)
     except BaseException:
         try:
@@ -504,8 +554,12 @@ def table8_study(*, base: VehicleParameters | None = None, f_hz=None, roughness=
         if g not in GROUPS:
             raise ParameterError(g, f"the Table 8 study varies groups of Table 3: "
                                     f"{', '.join(GROUPS)}")
-    ds = sweep(design, base=base, design="oat", analysis="spectrum", f_hz=f_hz,
+    keyed = {f"{g}_bar": v for g, v in design.items()}  # always the group (V_bar, not V)
+    ds = sweep(keyed, base=base, design="oat", analysis="spectrum", f_hz=f_hz,
                roughness=roughness, ell=ell, dof=dof, band=band, progress=progress)
+    ds = ds.rename({k: k[:-4] for k in keyed})
+    ds = ds.assign_coords(parameter=("case", np.array(
+        [x[:-4] if x.endswith("_bar") else x for x in ds["parameter"].values], dtype=object)))
     f = ds["frequency_hz"].values
     mask = (f >= band[0]) & (f <= band[1])
     if mask.sum() < 2:
@@ -554,6 +608,6 @@ def table8_study(*, base: VehicleParameters | None = None, f_hz=None, roughness=
                              (float(band[0]), float(band[1])))
 
 
-__all__ = ["TABLE8_GROUPS", "TABLE8_FIGURES", "VALID_BAND", "ANALYSES", "report_values",
+__all__ = ["classify", "TABLE8_GROUPS", "TABLE8_FIGURES", "VALID_BAND", "ANALYSES", "report_values",
            "table8_design", "default_frequencies", "vary", "sweep", "to_netcdf",
            "SensitivityResult", "table8_study"]

@@ -1,0 +1,219 @@
+"""The sensitivity study (report Table 8, Figures 13-19) and general sweeps.
+
+Reference: Smith & Tsao (1976), Table 8 (low/high values, read from the
+package data) and its conclusion (r-bar, n and V-bar dominate). The tests
+check the mechanics and the invariants of the metrics; the rankings are
+computed results and are not asserted to agree with the report.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import guideride as gr
+from guideride.cli import cli
+from guideride.errors import ModelError, ParameterError
+from guideride.roughness import roughness_preset
+from guideride.sensitivity import (
+    TABLE8_GROUPS,
+    classify,
+    report_values,
+    sweep,
+    table8_design,
+    table8_study,
+    to_netcdf,
+    vary,
+)
+
+F = np.logspace(-1, 1.5, 160)  # coarse grid: fast
+
+
+def test_table8_design_is_the_report_table():
+    d = table8_design()
+    assert tuple(d) == TABLE8_GROUPS
+    assert d["r"] == (0.04, 0.15) and d["V"] == (0.1, 0.6) and d["C_t"] == (5.73, 13.4)
+
+
+@settings(max_examples=25)
+@given(group=st.sampled_from(TABLE8_GROUPS), factor=st.floats(0.3, 3.0))
+def test_vary_changes_exactly_one_group(group, factor):
+    base = gr.airtrans()
+    g0 = gr.nondimensional(base).groups()
+    p = vary(base, {f"{group}_bar": g0[group] * factor})
+    g1 = gr.nondimensional(p).groups()
+    for k in g0:
+        expect = g0[k] * factor if k == group else g0[k]
+        assert g1[k] == pytest.approx(expect, rel=1e-12)
+    assert p.m_f == base.m_f and p.k1 == base.k1 and p.d2 == base.d2
+
+
+def test_classify_v_is_speed_v_bar_is_group():
+    assert classify("V") == ("dimensional", "V")
+    assert classify("V_bar") == ("group", "V")
+    assert classify("r") == ("group", "r") and classify("n") == ("group", "n")
+    assert classify("c") == ("dimensional", "c") and classify("C") == ("group", "C")
+    p = vary(gr.airtrans(), {"V": 10.0})
+    assert p.V == 10.0
+    with pytest.raises(ParameterError, match="V_bar"):
+        classify("Vbar")
+
+
+def test_vary_dimensional_with_units():
+    p = vary(gr.airtrans(), {"k1": "300 lbf/in"})
+    assert p.k1 == pytest.approx(300 * 4.4482216152605 / 0.0254)
+
+
+@pytest.mark.parametrize("changes,match", [
+    ({"nope": 1.0}, "not a vehicle parameter"),
+    ({"r": -0.1}, "> 0"),
+    ({"k1": -5.0}, "> 0"),
+])
+def test_vary_bad_input(changes, match):
+    with pytest.raises(ParameterError, match=match):
+        vary(gr.airtrans(), changes)
+
+
+def test_vary_group_of_asymmetric_vehicle_is_an_error():
+    with pytest.raises(ModelError):
+        vary(gr.airtrans().replace(n_r=0.5), {"r": 0.1})
+
+
+def test_oat_modes_sweep_labels():
+    ds = sweep({"r": [0.04, 0.15], "k1": ["300 lbf/in"]}, analysis="modes")
+    assert ds.sizes["case"] == 4 and ds.sizes["mode"] == 6
+    assert list(ds["parameter"].values) == ["nominal", "r", "r", "k1"]
+    assert math.isnan(ds["value"].values[0])
+    nominal = gr.modes(gr.linearize(gr.airtrans(), dof=6, ell=0.0))
+    np.testing.assert_allclose(ds["f_undamped_hz"].values[0],
+                               [m.frequency_hz for m in nominal.undamped], rtol=1e-12)
+    assert ds["r"].values[1] == 0.04 and ds["r"].values[3] == pytest.approx(0.0941176, 1e-5)
+
+
+def test_grid_design_shape_and_netcdf_roundtrip(tmp_path):
+    import xarray as xr
+
+    ds = sweep({"r": [0.05, 0.1, 0.15], "n": [0.3, 0.4]}, design="grid", analysis="modes",
+               dof=4)
+    assert ds["f_undamped_hz"].dims == ("r", "n", "mode")
+    assert ds["f_undamped_hz"].shape == (3, 2, 4)
+    path = to_netcdf(ds, tmp_path / "grid.nc")
+    back = xr.open_dataset(path)
+    try:
+        np.testing.assert_array_equal(back["f_undamped_hz"].values, ds["f_undamped_hz"].values)
+        assert back.attrs["analysis"] == "modes"
+    finally:
+        back.close()
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".")]
+
+
+@pytest.mark.parametrize("kw,match", [
+    ({"analysis": "bogus"}, "unknown analysis"),
+    ({"design": "bogus"}, "unknown design"),
+    ({"band": (8.0, 0.5)}, "fmin < fmax"),
+    ({"f_hz": [1.0, 0.5]}, "increasing"),
+])
+def test_sweep_bad_options(kw, match):
+    with pytest.raises(ParameterError, match=match):
+        sweep({"r": [0.1]}, **{"analysis": "modes", **kw})
+
+
+def test_sweep_empty_values():
+    with pytest.raises(ParameterError, match="non-empty"):
+        sweep({"r": []}, analysis="modes")
+
+
+def test_progress_on_stderr(capsys):
+    sweep({"r": list(np.linspace(0.05, 0.15, 3))}, analysis="modes", progress=True)
+    err = capsys.readouterr().err
+    assert "case 4/4" in err
+
+
+# -- the study (needs the frequency-domain modules) --------------------
+@pytest.fixture(scope="module")
+def study():
+    return table8_study(f_hz=F)
+
+
+def test_study_nominal_is_the_computed_groups(study):
+    g = gr.nondimensional(gr.airtrans()).groups()
+    assert study.nominal_groups["C_t"] == pytest.approx(8.9525, abs=1e-3)  # not 8.86
+    for k in TABLE8_GROUPS:
+        assert study.metrics[k]["nominal"] == g[k]
+
+
+def test_study_metrics_invariants(study):
+    ds = study.dataset
+    assert ds.sizes["case"] == 1 + 2 * len(TABLE8_GROUPS)
+    assert ds["rms_ratio"].values[0] == 1.0 and ds["db_change"].values[0] == 0.0
+    for g, m in study.metrics.items():
+        for lvl in ("low", "high"):
+            c = m[lvl]
+            assert c["db_change"] >= 0 and c["rms_ratio"] > 0
+            if g != "V":  # V fixed: the normalised and fixed-A forms coincide
+                assert c["rms_ratio_normalized"] == pytest.approx(c["rms_ratio"], rel=1e-12)
+                assert c["db_change_fixed_A"] == pytest.approx(c["db_change"], abs=1e-9)
+        assert m["effect"]["rms_ratio"] >= 1.0
+        assert m["effect"]["rms_ratio"] == pytest.approx(max(
+            max(m[x]["rms_ratio"], 1 / m[x]["rms_ratio"]) for x in ("low", "high")))
+
+
+def test_v_fixed_a_vs_normalized(study):
+    """At fixed A the input level A V rises with V: the fixed-A RMS ratio is the
+    normalised one times sqrt(V/V0) (eq. 49)."""
+    m = study.metrics["V"]
+    for lvl in ("low", "high"):
+        k = m[lvl]["value"] / m["nominal"]
+        assert m[lvl]["rms_ratio"] == pytest.approx(m[lvl]["rms_ratio_normalized"]
+                                                    * math.sqrt(k), rel=1e-9)
+
+
+def test_rankings_are_computed_and_sorted(study):
+    for metric, ranking in study.rankings.items():
+        assert sorted(ranking) == sorted(TABLE8_GROUPS)
+        eff = [study.metrics[g]["effect"][metric] for g in ranking]
+        assert eff == sorted(eff, reverse=True)
+    comp = study.comparison()
+    for c in comp.values():
+        assert c["statement"].startswith(("agrees", "disagrees"))
+        assert c["top3_matches_report"] == (set(c["ranking"][:3]) == set(
+            report_values()["table8"]["conclusion"]["dominant"]))
+
+
+def test_study_psd_is_the_spectra_module(study):
+    from guideride.spectra import acceleration_spectrum
+
+    m = gr.linearize(gr.airtrans(), dof=6, ell=0.0)
+    s = acceleration_spectrum(m, roughness_preset("airtrans-fig11"), F)
+    np.testing.assert_allclose(study.dataset["psd"].values[0], np.asarray(s.psd).ravel(),
+                               rtol=1e-12)
+
+
+def test_cli_table8_json_and_netcdf(tmp_path):
+    nc = tmp_path / "t8.nc"
+    r = CliRunner().invoke(cli, ["sensitivity", "--band", "0.1:30:120", "--json", "--quiet",
+                                 "--netcdf", str(nc)])
+    assert r.exit_code == 0, r.output
+    import json
+
+    d = json.loads(r.output)
+    assert set(d["rankings"]) >= {"rms_ratio", "db_change"}
+    assert nc.exists()
+
+
+def test_cli_sweep_csv(tmp_path):
+    out = tmp_path / "s.csv"
+    r = CliRunner().invoke(cli, ["sensitivity", "--vary", "n=0.3,0.4", "--analysis", "rms",
+                                 "--band", "0.1:30:120", "--csv", str(out)])
+    assert r.exit_code == 0, r.output
+    lines = out.read_text().splitlines()
+    assert lines[0].startswith("case") and len(lines) == 4
+
+
+def test_cli_bad_vary():
+    from guideride.cli import main
+
+    assert main(["sensitivity", "--vary", "r"]) == 2
