@@ -1,0 +1,177 @@
+"""Compiled frequency-response kernels (unitless float64; no physics here).
+
+Two kernels evaluate ``H(jw) = c (jw I - A)^-1 B + d`` on many frequencies
+and many systems (a leading batch axis) in one call:
+
+* :func:`modal_frf` -- the pole-residue (modal) form, written as a sum of
+  real second-order sections. A complex pole pair ``lambda, conj(lambda)``
+  with residue ``r`` contributes::
+
+      r/(s - lambda) + conj(r)/(s - conj(lambda))
+          = (alpha + beta s) / (s^2 + q s + p),    s = j w,
+
+  with ``beta = 2 Re r``, ``alpha = -2 Re(r conj(lambda))``,
+  ``p = |lambda|^2``, ``q = -2 Re lambda``; a real pole contributes
+  ``r / (s - lambda)``. All coefficients are real, so
+  ``H(-jw) = conj(H(jw))`` holds to the last bit and ``H(0)`` is real.
+  Cost: O(number of states) per frequency, no linear solve. The loops are
+  blocked over frequency so that the inner loops are contiguous and
+  vectorise (SIMD).
+* :func:`second_order_frf` -- the direct solve
+  ``(K - w^2 M + j w C) z = G`` by Gaussian elimination with partial
+  pivoting, then ``y = (p_z + j w p_v - w^2 p_a) z + p_u``. It needs no
+  eigen-decomposition and is the accuracy reference and the fallback when
+  the eigenvector matrix is ill-conditioned.
+
+Both accept any real ``w`` (zero and negative included).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+_BLOCK = 256
+
+
+@njit(cache=True, error_model="numpy")
+def modal_frf(w, p, q, alpha, beta, lam1, r1, d, out):  # pragma: no cover - compiled
+    """Pole-residue frequency response as second-order sections.
+
+    Parameters
+    ----------
+    w : float64[nf]
+        Angular frequencies [rad/s] (any real values).
+    p, q : float64[nb, n2]
+        Denominator ``s^2 + q s + p`` of each pole-pair section.
+    alpha, beta : float64[nb, n2, nch]
+        Numerator ``alpha + beta s`` for each channel (output x input).
+    lam1 : float64[nb, n1]
+        Real poles.
+    r1 : float64[nb, n1, nch]
+        Their residues.
+    d : float64[nb, nch]
+        Feed-through.
+    out : complex128[nb, nf, nch]
+        Written in place.
+    """
+    nb = p.shape[0]
+    n2 = p.shape[1]
+    n1 = lam1.shape[1]
+    nch = d.shape[1]
+    nf = w.shape[0]
+    B = _BLOCK
+    acc_re = np.empty((nch, B))
+    acc_im = np.empty((nch, B))
+    dr = np.empty(B)
+    di = np.empty(B)
+    wb = np.empty(B)
+    for b in range(nb):
+        for i0 in range(0, nf, B):
+            m = min(B, nf - i0)
+            for i in range(m):
+                wb[i] = w[i0 + i]
+            for c in range(nch):
+                dc = d[b, c]
+                for i in range(m):
+                    acc_re[c, i] = dc
+                    acc_im[c, i] = 0.0
+            for s in range(n2):
+                ps = p[b, s]
+                qs = q[b, s]
+                for i in range(m):
+                    wi = wb[i]
+                    x = ps - wi * wi
+                    y = qs * wi
+                    inv = 1.0 / (x * x + y * y)
+                    dr[i] = x * inv
+                    di[i] = -y * inv
+                for c in range(nch):
+                    a = alpha[b, s, c]
+                    bt = beta[b, s, c]
+                    for i in range(m):
+                        bw = bt * wb[i]
+                        acc_re[c, i] += a * dr[i] - bw * di[i]
+                        acc_im[c, i] += a * di[i] + bw * dr[i]
+            for s in range(n1):
+                lm = lam1[b, s]
+                for i in range(m):
+                    wi = wb[i]
+                    inv = 1.0 / (lm * lm + wi * wi)
+                    dr[i] = -lm * inv
+                    di[i] = -wi * inv
+                for c in range(nch):
+                    a = r1[b, s, c]
+                    for i in range(m):
+                        acc_re[c, i] += a * dr[i]
+                        acc_im[c, i] += a * di[i]
+            for i in range(m):
+                for c in range(nch):
+                    out[b, i0 + i, c] = complex(acc_re[c, i], acc_im[c, i])
+
+
+@njit(cache=True, error_model="numpy")
+def second_order_frf(w, M, C, K, G, Pz, Pv, Pa, Pu, out):  # pragma: no cover - compiled
+    """Direct second-order solve of ``(K - w^2 M + j w C) z = G``.
+
+    Parameters
+    ----------
+    w : float64[nf]
+        Angular frequencies [rad/s].
+    M, C, K : float64[nb, n, n]
+    G : float64[nb, n, nin]
+    Pz, Pv, Pa : float64[nb, nout, n]
+        Output rows on z, z' and z''.
+    Pu : float64[nb, nout, nin]
+        Output feed-through of the inputs.
+    out : complex128[nb, nf, nout, nin]
+        Written in place.
+    """
+    nb = M.shape[0]
+    n = M.shape[1]
+    nin = G.shape[2]
+    nout = Pz.shape[1]
+    nf = w.shape[0]
+    Z = np.empty((n, n + nin), dtype=np.complex128)
+    for b in range(nb):
+        for i in range(nf):
+            wi = w[i]
+            w2 = wi * wi
+            for r in range(n):
+                for c in range(n):
+                    Z[r, c] = complex(K[b, r, c] - w2 * M[b, r, c], wi * C[b, r, c])
+                for c in range(nin):
+                    Z[r, n + c] = G[b, r, c]
+            # Gaussian elimination with partial pivoting
+            for k in range(n):
+                piv = k
+                big = abs(Z[k, k])
+                for r in range(k + 1, n):
+                    a = abs(Z[r, k])
+                    if a > big:
+                        big = a
+                        piv = r
+                if piv != k:
+                    for c in range(k, n + nin):
+                        t = Z[k, c]
+                        Z[k, c] = Z[piv, c]
+                        Z[piv, c] = t
+                inv = 1.0 / Z[k, k]
+                for r in range(k + 1, n):
+                    f = Z[r, k] * inv
+                    if f != 0:
+                        for c in range(k + 1, n + nin):
+                            Z[r, c] -= f * Z[k, c]
+            for c in range(nin):
+                for k in range(n - 1, -1, -1):
+                    acc = Z[k, n + c]
+                    for j in range(k + 1, n):
+                        acc -= Z[k, j] * Z[j, n + c]
+                    Z[k, n + c] = acc / Z[k, k]
+            for o in range(nout):
+                for c in range(nin):
+                    acc = complex(Pu[b, o, c], 0.0)
+                    for k in range(n):
+                        coef = complex(Pz[b, o, k] - w2 * Pa[b, o, k], wi * Pv[b, o, k])
+                        acc += coef * Z[k, n + c]
+                    out[b, i, o, c] = acc
