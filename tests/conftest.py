@@ -11,6 +11,7 @@ CI run is reproducible) and ``thorough`` (ten times the examples).
 from __future__ import annotations
 
 import os
+import warnings
 
 import matplotlib
 import pytest
@@ -19,6 +20,16 @@ from hypothesis import HealthCheck, settings
 import guideride as gr
 
 matplotlib.use("Agg")
+
+# Hypothesis writes its failure patches with libcst, whose import (where libcst is
+# installed) raises a DeprecationWarning that `filterwarnings = error` would turn
+# into an INTERNALERROR hiding the falsifying example. Import it once, quietly.
+with warnings.catch_warnings():
+    warnings.simplefilter("ignore")
+    try:
+        import hypothesis.extra._patching  # noqa: F401
+    except ImportError:  # pragma: no cover - libcst not installed
+        pass
 
 settings.register_profile("guideride", deadline=None,
                           suppress_health_check=[HealthCheck.too_slow])
