@@ -120,7 +120,7 @@ def test_appendix_b1_entries_that_agree_with_the_derivation(airtrans_params):
     assert m.K[1, 5] == pytest.approx(+nr**2 * d2 * k3)
     np.testing.assert_array_equal(m.G, [[k1, k1, 0, 0], [0, 0, k1, k1], *[[0] * 4] * 4])
     # output row (eq. 23 / B.1 c^T) for the passenger at ell
-    ell, M, I = p.ell, p.M, p.I
+    ell, M, I = p.ell, p.M, p.I  # noqa: E741
     cy = m.c_y
     assert cy[0] == pytest.approx(nf**2 * k3 / M + (d1 * nf - r1) * nf * ell * k3 / I)
     assert cy[1] == pytest.approx(nr**2 * k3 / M - (d1 * nr + r1) * nr * ell * k3 / I)
@@ -217,7 +217,7 @@ def test_eigenvalues_of_A_are_those_of_the_quadratic_pencil(dof, p):
     companion pencil (scipy's QZ), against numpy's eigenvalues of A."""
     lin = gr.linearize(p, dof=dof)
     n = dof
-    I, Z = np.eye(n), np.zeros((n, n))
+    I, Z = np.eye(n), np.zeros((n, n))  # noqa: E741
     lam = scipy.linalg.eig(np.block([[Z, I], [-lin.K, -lin.C]]),
                            np.block([[I, Z], [Z, lin.M]]), right=False)
     ev = np.linalg.eigvals(lin.A)
