@@ -377,15 +377,11 @@ def _g_sidewall(model, f):
 
 
 def figure5(p: VehicleParameters, s: Settings) -> tuple[Figure, dict]:
-    from . import profiles
-    from .model import NonlinearModel
-    from .simulate import simulate
+    from .simulate import figure5 as simulate_figure5
 
     ell = 48 * _IN
-    pe = p.replace(ell=ell)
-    step = profiles.step(0.25 * _IN)
-    lin = simulate(linearize(pe, dof=6, ell=ell), step, duration=s.sim_duration)
-    nl = simulate(NonlinearModel(pe, dof=6), step, duration=s.sim_duration)
+    runs = simulate_figure5(p, duration=s.sim_duration, ell=ell)
+    lin, nl = runs["linear"], runs["nonlinear"]
     t_l, y_l = np.asarray(lin.t), np.asarray(lin.y)
     t_n, y_n = np.asarray(nl.t), np.asarray(nl.y)
     fig, ax = _new_fig()

@@ -1,0 +1,18 @@
+"""The report's sensitivity study (Table 8): rank the seven groups by two metrics.
+
+Run: python examples/sensitivity_study.py [OUT.nc]
+"""
+
+import sys
+
+import numpy as np
+
+from guideride.sensitivity import table8_study, to_netcdf
+
+study = table8_study(f_hz=np.logspace(-1, 1.5, 400))  # A V/f^2 input, ell = 0, 6-DOF
+for metric, c in study.comparison().items():
+    print(f"{metric:>22}: {' > '.join(c['ranking'])}")
+    print(f"{'':>22}  {c['statement']}")
+if len(sys.argv) > 1:
+    to_netcdf(study.dataset, sys.argv[1])
+    print("saved", sys.argv[1])

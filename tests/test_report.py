@@ -1,0 +1,232 @@
+"""`guideride reproduce`: every table and figure of the report, files and contents.
+
+Reference values: Smith & Tsao (1976) Tables 1, 4, 5 and 8 as printed (package
+data ``data/report_values.json``), with the ERRATA resolutions
+(shared/seed/ERRATA.md). Tolerances are stated where used.
+"""
+
+import csv
+import json
+import math
+import os
+import signal
+import subprocess
+import sys
+import time
+
+import numpy as np
+import pytest
+
+import guideride as gr
+from guideride import report
+from guideride.report import ReproduceError, reproduce
+
+CLI = [sys.executable, "-c", "import sys; from guideride.cli import main; sys.exit(main())"]
+FIGURES = list(range(5, 20))
+TABLES = list(range(1, 9))
+
+
+@pytest.fixture(scope="module")
+def fast_report(tmp_path_factory):
+    out = tmp_path_factory.mktemp("rep") / "report"
+    res = reproduce(out, fast=True, progress=False)
+    return out, res
+
+
+def _csv(path):
+    with open(path, encoding="utf-8") as fh:
+        rows = list(csv.reader(fh))
+    return rows[0], np.array(rows[1:], dtype=float)
+
+
+def test_files_present(fast_report):
+    out, _ = fast_report
+    assert (out / "index.html").is_file() and (out / "results.json").is_file()
+    for n in FIGURES:
+        png = (out / "figures" / f"figure{n:02d}.png").read_bytes()
+        assert png[:8] == b"\x89PNG\r\n\x1a\n"
+        head, data = _csv(out / "data" / f"figure{n:02d}.csv")
+        assert len(head) >= 2 and data.shape[0] > 10 and np.all(np.isfinite(data))
+    for n in TABLES:
+        t = json.loads((out / "data" / f"table{n}.json").read_text())
+        assert t["number"] == n and t["rows"]
+    assert (out / "data" / "sensitivity.nc").is_file()
+    # nothing left over from the build
+    assert not [p for p in out.parent.iterdir() if p.name.startswith(".report")]
+
+
+def test_results_json_tables(fast_report):
+    out, _ = fast_report
+    r = json.loads((out / "results.json").read_text())
+    assert sorted(int(k) for k in r["tables"]) == TABLES
+    assert sorted(int(k) for k in r["figures"]) == FIGURES
+    # every row of a compared table carries printed, ours and a relative difference
+    for n in (1, 4):
+        for row in r["tables"][str(n)]["rows"]:
+            assert {"printed", "ours", "rel_diff"} <= set(row)
+    # Table 1: c printed per tyre (600 lbf/deg); ours per assembly (1200): ERRATA
+    c = next(x for x in r["tables"]["1"]["rows"] if x["quantity"] == "c")
+    assert c["printed"] == 600 and c["ours"] == pytest.approx(1200)
+    assert c["errata"] == "per-tyre" and c["flag"] == "explained"
+    # Table 4: C_t-bar printed 8.86, ours 8.95 (ERRATA)
+    ct = next(x for x in r["tables"]["4"]["rows"] if x["quantity"] == "C_t")
+    assert ct["ours"] == pytest.approx(8.952, abs=1e-3) and ct["errata"]
+
+
+def test_table5_against_printed(fast_report):
+    """omega-bar within 0.5 % (three printed digits, rounded parameters; ERRATA: 0.3 %)."""
+    _, res = fast_report
+    t5 = next(t for t in res.tables if t.number == 5)
+    for row in t5.rows:
+        if row["quantity"] == "omega_bar":
+            assert abs(row["rel_diff"]) < 5e-3
+    # the known shape typos are flagged as explained, not silently passed
+    u1 = next(r for r in t5.rows if r["mode"] == 1 and r["quantity"] == "shape x_f")
+    assert u1["printed"] == 0.14 and u1["printed_errata"] == 0.41
+    assert abs(u1["diff"]) < 0.02
+
+
+def test_tables_6_7_printed_empty_ours_present(fast_report):
+    _, res = fast_report
+    for n in (6, 7):
+        t = next(t for t in res.tables if t.number == n)
+        assert all(r["printed"] is None for r in t.rows)
+        assert all(isinstance(r["ours"], float) and math.isfinite(r["ours"]) for r in t.rows)
+    t7 = next(t for t in res.tables if t.number == 7)
+    m = gr.modes(gr.linearize(gr.airtrans(), dof=6))
+    z1 = next(r for r in t7.rows if r["dof"] == 6 and r["mode"] == 1 and r["quantity"] == "zeta")
+    assert z1["ours"] == pytest.approx(m.damped[0].damping_ratio, rel=1e-12)
+
+
+def test_no_unexplained_differences(fast_report):
+    _, res = fast_report
+    assert res.summary["compared"] > 50
+    assert res.summary["notable_unexplained"] == 0, res.summary["unexplained_cells"]
+
+
+def test_index_html_contents(fast_report):
+    out, res = fast_report
+    page = (out / "index.html").read_text()
+    for n in TABLES:
+        assert f'id="table{n}"' in page
+    for n in FIGURES:
+        assert f'id="figure{n}"' in page
+    assert page.count("data:image/png;base64,") == len(FIGURES)
+    assert 'href="#errata-per-tyre"' in page and 'id="errata-per-tyre"' in page
+    assert 'href="#errata-delay"' in page
+    assert "Healey" in page and "break points" in page
+    # rankings are on the page with the comparison to the report
+    for c in res.study.comparison().values():
+        assert " &gt; ".join(c["ranking"]) in page
+    assert "src=\"http" not in page  # self-contained
+
+
+def test_figure7_kinematic_zeros(fast_report):
+    """At ell = 0, |G| (Figure 7) has near-zeros at (k + 1/2)/tau (ERRATA: G3 = +G1)."""
+    out, _ = fast_report
+    _, d = _csv(out / "data" / "figure07.csv")
+    f, G = d[:, 0], d[:, 1]
+    tau = gr.airtrans().tau
+    f0 = 0.5 / tau
+    near = np.abs(f - f0) < 0.02 * f0
+    peak = (f > 1) & (f < 3)
+    assert G[near].min() < 0.2 * G[peak].max()
+
+
+def test_figure6_g3_equals_g1_at_centre(fast_report):
+    out, _ = fast_report
+    head, d = _csv(out / "data" / "figure06.csv")
+    g1 = d[:, head.index("abs_G1_l0in_1_s2")]
+    g3 = d[:, head.index("abs_G3_l0in_1_s2")]
+    np.testing.assert_allclose(g3, g1, rtol=1e-8)
+
+
+def test_sensitivity_in_results(fast_report):
+    out, _ = fast_report
+    s = json.loads((out / "results.json").read_text())["sensitivity"]
+    assert set(s["rankings"]) >= {"rms_ratio", "db_change", "rms_ratio_normalized"}
+    for metric in ("rms_ratio", "db_change"):
+        assert sorted(s["rankings"][metric]) == sorted(["K4", "r", "n", "B_w", "C", "C_t",
+                                                        "V"])
+        assert s["comparison"][metric]["statement"]
+
+
+def test_measured_overlay_calibrated(tmp_path):
+    f = np.logspace(-1, 1.5, 80)
+    path = tmp_path / "meas.csv"
+    path.write_text("f_hz,psd_m2_s4_per_hz\n" + "".join(f"{x!r},{1e-3 / x!r}\n" for x in f))
+    out = tmp_path / "rep"
+    res = reproduce(out, fast=True, measured=path, calibrate_at_hz=1.0, progress=False)
+    head, d = _csv(out / "data" / "figure11_measured.csv")
+    assert head == ["f_hz", "psd_normalized"]
+    f11 = next(fg for fg in res.figures if fg.number == 11)
+    assert any("calibrated" in n for n in f11.notes)
+    # calibrated: equal to the prediction at 1 Hz (log-log interpolation, 1e-6)
+    _, pred = _csv(out / "data" / "figure11.csv")
+    at = np.exp(np.interp(0.0, np.log(pred[:, 0]), np.log(pred[:, 1])))
+    got = np.exp(np.interp(0.0, np.log(d[:, 0]), np.log(d[:, 1])))
+    assert got == pytest.approx(at, rel=1e-6)
+
+
+def test_failure_leaves_nothing_and_keeps_previous(tmp_path, monkeypatch):
+    out = tmp_path / "rep"
+    out.mkdir()
+    (out / "index.html").write_text("previous")
+
+    def boom(*a, **k):
+        raise RuntimeError("synthetic failure")
+
+    monkeypatch.setattr(report, "figure6", boom)
+    with pytest.raises(ReproduceError, match="Figure 6 failed"):
+        reproduce(out, fast=True, progress=False)
+    assert (out / "index.html").read_text() == "previous"
+    assert [p.name for p in tmp_path.iterdir()] == ["rep"]
+
+
+def test_cli_failure_exit_1(tmp_path):
+    bad = tmp_path / "file"
+    bad.write_text("x")
+    r = subprocess.run([*CLI, "reproduce", "--out",
+                        str(bad / "sub"), "--fast", "--quiet"], capture_output=True,
+                       text=True, timeout=120)
+    assert r.returncode == 1 and "guideride: " in r.stderr
+
+
+def test_cli_bad_measured_file_exit_2(tmp_path):
+    bad = tmp_path / "m.csv"
+    bad.write_text("a,b\n1,2\n")
+    r = subprocess.run([*CLI, "reproduce", "--out",
+                        str(tmp_path / "o"), "--fast", "--measured", str(bad)],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and "unknown header" in r.stderr
+    assert not (tmp_path / "o").exists()
+
+
+def test_sigint_leaves_no_partial_report_and_rerun_completes(tmp_path):
+    out = tmp_path / "rep"
+    cmd = [*CLI, "reproduce", "--out", str(out), "--fast"]
+    proc = subprocess.Popen(cmd, stderr=subprocess.PIPE, stdout=subprocess.DEVNULL, text=True)
+    deadline = time.monotonic() + 120
+    seen = ""
+    try:
+        while time.monotonic() < deadline:  # wait until it is midway (past the tables)
+            line = proc.stderr.readline()
+            if not line:
+                break
+            seen += line
+            if "Figure 6" in line:
+                proc.send_signal(signal.SIGINT)
+                break
+        rc = proc.wait(timeout=60)
+    finally:
+        if proc.poll() is None:
+            proc.kill()
+    assert "Figure 6" in seen, seen
+    assert rc != 0
+    assert not (out / "index.html").exists()
+    assert not [p for p in tmp_path.iterdir() if p.name.startswith(".rep")]
+    r = subprocess.run(cmd + ["--quiet"], capture_output=True, text=True, timeout=120,
+                       env={**os.environ})
+    assert r.returncode == 0, r.stderr
+    assert (out / "index.html").is_file()
+    assert "index.html" in r.stdout
