@@ -1,0 +1,309 @@
+"""Frequency response: kernels, sidewall response (eqs. 37-46), peaks.
+
+Reference: the direct second-order solve (K - w^2 M + jwC) z = G u, itself
+checked against the state-space solve (jwI - A) x = B u and python-control.
+Accuracy target (issue 3): per channel max|H - H_ref| / max|H_ref| <= 1e-10
+over 0.01-100 Hz.
+"""
+
+from __future__ import annotations
+
+import math
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+from hypothesis import HealthCheck, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+
+import guideride as gr  # noqa: E402
+from guideride import frequency as fr  # noqa: E402
+from guideride.errors import ParameterError, UnitError  # noqa: E402
+from guideride.frequency import (  # noqa: E402
+    find_peaks,
+    frequency_response,
+    log_band,
+    sidewall_response,
+    single_contact_model,
+)
+
+F = np.geomspace(0.01, 100.0, 3001)
+TOL = 1e-10
+
+
+def rel_err(H, Href):
+    """Per channel max|H - Href| / max|Href| over frequency (axis -3)."""
+    return (np.abs(H - Href).max(axis=-3) / np.abs(Href).max(axis=-3)).max()
+
+
+@pytest.fixture(scope="module")
+def air():
+    return gr.airtrans()
+
+
+@pytest.fixture(scope="module")
+def m6(air):
+    return gr.linearize(air, 6)
+
+
+def state_space_solve(m, f, outputs):
+    """Independent reference: x = (jwI - A)^-1 B, y = c x + d."""
+    w = 2 * np.pi * np.asarray(f)
+    n2 = m.A.shape[0]
+    X = np.linalg.solve(1j * w[:, None, None] * np.eye(n2) - m.A,
+                        np.broadcast_to(m.B, (w.size, n2, 4)))
+    rows = [m.output(o) for o in outputs]
+    return np.stack([np.einsum("i,fij->fj", c, X) + d for c, d in rows], axis=1)
+
+
+ALL_OUT = ("acceleration", "displacement", "x_f", "theta_r", "psi", "deflection_f",
+           "link_r", "funk", "slip_f", "guidewheel_fl")
+
+
+@pytest.mark.parametrize("dof", [6, 4])
+@pytest.mark.parametrize("ell", [0.0, 48 * 0.0254])
+def test_modal_equals_direct_airtrans(air, dof, ell):
+    outs = ALL_OUT if dof == 6 else tuple(o for o in ALL_OUT if o != "link_r")
+    m = gr.linearize(air, dof, ell=ell)
+    auto = frequency_response(m, F, outputs=outs)
+    modal = frequency_response(m, F, outputs=outs, method="modal")
+    direct = frequency_response(m, F, outputs=outs, method="direct")
+    assert auto.method == "modal"  # well conditioned: the fast path is taken
+    assert rel_err(modal.H, direct.H) <= TOL
+    np.testing.assert_array_equal(auto.H, modal.H)
+    assert auto.diagnostics["eigvec_cond"][0] < 1e5
+
+
+def test_direct_equals_state_space_solve(m6):
+    f = np.geomspace(0.01, 100, 301)
+    outs = ("acceleration", "x_m", "theta_f", "deflection_r")
+    d = frequency_response(m6, f, outputs=outs, method="direct").H
+    assert rel_err(d, state_space_solve(m6, f, outs)) <= 1e-11
+
+
+def test_state_space_rows_match_model_output(m6):
+    bt = fr._prepare(m6, ("acceleration",))
+    c, d = m6.output("acceleration")
+    np.testing.assert_allclose(bt.Cs[0, 0], c, rtol=1e-12, atol=1e-12 * np.abs(c).max())
+    np.testing.assert_allclose(bt.Ds[0, 0], d, atol=1e-12)
+
+
+def test_python_control_agrees(m6):
+    control = pytest.importorskip("control")
+    f = np.geomspace(0.01, 100, 400)
+    resp = control.frequency_response(m6.to_control(), 2 * np.pi * f)
+    Hc = np.asarray(resp.complex).reshape(1, 4, f.size).transpose(2, 0, 1)
+    ours = frequency_response(m6, f).H
+    assert rel_err(ours, Hc) <= 1e-9
+
+
+@pytest.mark.parametrize("method", ["modal", "direct"])
+def test_conjugate_symmetry_and_zero_frequency(m6, method):
+    f = np.array([0.0, 0.3, 1.7, 17.85, 250.0])
+    Hp = frequency_response(m6, f, outputs=("acceleration", "psi"), method=method).H
+    Hn = frequency_response(m6, -f, outputs=("acceleration", "psi"), method=method).H
+    if method == "modal":  # real second-order sections: exact to the last bit
+        np.testing.assert_array_equal(Hn, np.conj(Hp))
+    else:
+        np.testing.assert_allclose(Hn, np.conj(Hp), rtol=1e-13, atol=1e-15)
+    assert np.all(Hp[0].imag == 0) or np.abs(Hp[0].imag).max() < 1e-13 * np.abs(Hp[0]).max()
+
+
+@pytest.mark.parametrize("dof", [6, 4])
+def test_static_limit_is_dc_gain_and_rigid_translation(air, dof):
+    m = gr.linearize(air, dof, ell=1.3)
+    outs = ("displacement", "x_m", "psi", "theta_f", "deflection_f", "guidewheel_fl")
+    r = frequency_response(m, [0.0], outputs=outs)
+    H0 = r.H[0].real
+    np.testing.assert_allclose(H0[0], m.dc_gain("displacement"), rtol=1e-12, atol=1e-14)
+    # a uniform wall shift u1 = u2 = u3 = u4 translates the vehicle rigidly
+    total = H0.sum(axis=-1)
+    np.testing.assert_allclose(total, [1, 1, 0, 0, 0, 0], atol=1e-12)
+    # the acceleration vanishes at f = 0 (exactly in the second-order solve, to
+    # round-off against its peak in the modal sum)
+    assert np.abs(frequency_response(m, [0.0], method="direct").H).max() == 0
+    peak = np.abs(frequency_response(m, F).H).max()
+    assert np.abs(frequency_response(m, [0.0]).H).max() <= 1e-13 * peak
+
+
+# -- random vehicles ---------------------------------------------------
+FACTORS = {"M": (0.5, 2), "I": (0.5, 2), "m_f": (0.5, 2), "m_r": (0.5, 2), "I_w": (0.5, 2),
+           "d1": (0.8, 1.2), "d2": (0.7, 1.0), "r1": (0.5, 2), "r2": (0.5, 2),
+           "n_f": (0.6, 1.6), "n_r": (0.6, 1.6), "k1": (0.5, 2), "k3": (0.2, 2),
+           "k4": (0.3, 3), "c": (0.5, 2), "c_t": (0.5, 2), "b_w": (0.5, 3), "V": (0.3, 2)}
+
+
+@st.composite
+def vehicles(draw):
+    base = gr.airtrans()
+    ch = {k: getattr(base, k) * math.exp(draw(st.floats(math.log(a), math.log(b))))
+          for k, (a, b) in FACTORS.items()}
+    ch["ell"] = draw(st.floats(-2.0, 2.0))
+    return base.replace(**ch)
+
+
+@settings(max_examples=30, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(p=vehicles(), dof=st.sampled_from([6, 4]))
+def test_random_vehicles_auto_meets_accuracy(p, dof):
+    m = gr.linearize(p, dof)
+    f = np.geomspace(0.01, 100, 600)
+    outs = ("acceleration", "deflection_f", "theta_r")
+    auto = frequency_response(m, f, outputs=outs)
+    ref = frequency_response(m, f, outputs=outs, method="direct")
+    assert rel_err(auto.H, ref.H) <= TOL
+    if auto.method == "modal":
+        assert auto.diagnostics["eigvec_cond"][0] <= fr.MAX_EIGVEC_COND
+
+
+def test_batch_equals_single(air):
+    ps = [air, air.replace(V="15 ft/s"), air.replace(k4="400 lbf/in", n_r=0.5)]
+    models = [gr.linearize(p) for p in ps]
+    rb = frequency_response(models, F[::10], outputs=("acceleration", "psi"))
+    assert rb.H.shape == (3, F[::10].size, 2, 4)
+    assert rb.batch_shape == (3,)
+    for i, m in enumerate(models):
+        np.testing.assert_array_equal(rb.H[i], frequency_response(
+            m, F[::10], outputs=("acceleration", "psi")).H)
+
+
+def test_fallback_and_mixed_batch(air, monkeypatch):
+    models = [gr.linearize(air), gr.linearize(air.replace(n_r=0.5))]
+    ref = frequency_response(models, F, method="direct").H
+    conds = frequency_response(models, F[:3]).diagnostics["eigvec_cond"]
+    monkeypatch.setattr(fr, "MAX_EIGVEC_COND", float(np.mean(conds)))
+    r = frequency_response(models, F)
+    assert r.method == "mixed" and sorted(r.methods) == ["direct", "modal"]
+    assert rel_err(r.H, ref) <= TOL
+    monkeypatch.setattr(fr, "MAX_EIGVEC_COND", 0.0)
+    r = frequency_response(models, F)
+    assert r.method == "direct"
+    np.testing.assert_array_equal(r.H, ref)
+
+
+def test_views_and_export(m6):
+    r = frequency_response(m6, [0.5, 1.0, 2.0])
+    assert r.inputs == ("u1", "u2", "u3", "u4") and r.units == ("1/s^2",)
+    np.testing.assert_allclose(r.db, 20 * np.log10(r.mag))
+    np.testing.assert_allclose(r.phase_deg, np.degrees(np.angle(r.H)))
+    d = r.to_dict()
+    assert d["shape"] == [3, 1, 4] and len(d["re"]) == 3 and d["frequency_hz"] == [0.5, 1, 2]
+    np.testing.assert_array_equal(r.channel("acceleration", "u3"), r.H[:, 0, 2])
+    with pytest.raises(ValueError):
+        r.H[0, 0, 0] = 0  # read-only
+    ax = r.plot()
+    assert ax.get_xscale() == "log" and "Hz" in ax.get_xlabel()
+
+
+# -- sidewall response --------------------------------------------------
+def test_sidewall_uses_guidewheel_spacing_delay(air, m6):
+    f = np.geomspace(0.05, 30, 500)
+    sw = sidewall_response(m6, f)
+    H = frequency_response(m6, f).H[:, 0, :]
+    tau = 2 * air.d1 / air.V
+    assert float(sw.tau) == pytest.approx(tau) == pytest.approx(0.72, rel=1e-12)
+    np.testing.assert_allclose(sw.G[:, 0], H[:, 0] + H[:, 2] * np.exp(-2j * np.pi * f * tau),
+                               rtol=1e-14)
+    assert sw.H.shape == (f.size, 1, 1) and sw.inputs == ("wall_left",)
+    two = sidewall_response(m6, f, walls="two")
+    assert two.inputs == ("wall_left", "wall_right")
+    np.testing.assert_allclose(two.H[..., 1], two.H[..., 0], rtol=1e-13)  # left-right symmetric
+
+
+@pytest.mark.parametrize("dof", [6, 4])
+def test_delay_zeros_symmetric_vehicle(air, dof):
+    assert air.symmetric
+    m = gr.linearize(air, dof, ell=0.0)
+    f = np.geomspace(0.01, 100, 4001)
+    H = frequency_response(m, f).H[:, 0, :]
+    assert np.abs(H[:, 2] - H[:, 0]).max() <= 1e-12 * np.abs(H[:, 0]).max()  # G3 = +G1
+    tau = air.tau
+    fk = (np.arange(0, 20) + 0.5) / tau
+    G = sidewall_response(m, fk).G[:, 0]
+    gmax = np.abs(sidewall_response(m, f).G).max()
+    assert np.abs(G).max() <= 1e-12 * gmax
+    dips = [pk.frequency_hz for pk in find_peaks(m, 0.3, 10.0) if pk.kind == "dip"]
+    expect = fk[(fk > 0.3) & (fk < 10.0)]
+    assert len(dips) == expect.size
+    np.testing.assert_allclose(dips, expect, rtol=1e-6)
+
+
+def test_asymmetric_vehicle_has_no_exact_zeros(air):
+    # ERRATA: with n_r = 0.5, G3/G1 = 1.04 + 0.18j at 1 Hz (two printed digits)
+    m = gr.linearize(air.replace(n_r=0.5), ell=0.0)
+    H = frequency_response(m, [1.0]).H[0, 0]
+    ratio = H[2] / H[0]
+    assert ratio.real == pytest.approx(1.04, abs=0.01)
+    assert ratio.imag == pytest.approx(0.18, abs=0.01)
+    f = np.geomspace(0.3, 10, 4000)
+    G = np.abs(sidewall_response(m, f).G[:, 0])
+    assert G.min() > 1e-4 * G.max()
+
+
+def test_find_peaks_on_response_and_kinematic_phase(m6):
+    f = log_band(0.3, 10, 6000)
+    sw = sidewall_response(m6.with_ell(0.0), f)
+    pk = find_peaks(sw, 0.3, 10)
+    pk_model = find_peaks(m6, 0.3, 10, ell=0.0)
+    assert [p.kind for p in pk] == [p.kind for p in pk_model]
+    np.testing.assert_allclose([p.frequency_hz for p in pk],
+                               [p.frequency_hz for p in pk_model], rtol=1e-6)
+    for p in pk:
+        if p.kind == "dip":
+            assert p.delay_phase == pytest.approx(0.5, abs=1e-6)
+    assert any(p.kind == "peak" for p in pk)
+    assert set(pk[0].to_dict()) == {"kind", "frequency_hz", "magnitude", "delay_phase"}
+
+
+def test_single_contact_variant(air, m6):
+    # one spring per guidebar: the body follows a static shift of the wall fully;
+    # with both springs kept and the other wall fixed (eq. 48) it follows half.
+    f0 = [0.0]
+    rep = sidewall_response(m6, f0, outputs=("displacement",))
+    one = sidewall_response(m6, f0, outputs=("displacement",), variant="single-contact")
+    assert rep.G[0, 0].real == pytest.approx(0.5, abs=1e-12)
+    assert one.G[0, 0].real == pytest.approx(1.0, abs=1e-12)
+    sc = single_contact_model(m6)
+    assert sc.G[:, 1].tolist() == [0.0] * 6 and sc.G[:, 3].tolist() == [0.0] * 6
+    assert one.variant == "single-contact"
+
+
+# -- bad input ----------------------------------------------------------
+def test_bad_inputs(m6):
+    with pytest.raises(ParameterError, match="unknown output 'speed'"):
+        frequency_response(m6, [1.0], outputs=("speed",))
+    with pytest.raises(ParameterError, match="f_hz: is empty"):
+        frequency_response(m6, [])
+    with pytest.raises(ParameterError, match="f_hz: must be finite"):
+        frequency_response(m6, [1.0, np.nan])
+    with pytest.raises(ParameterError, match="must be 1-D"):
+        frequency_response(m6, [[1.0, 2.0]])
+    with pytest.raises(UnitError, match="angular frequency"):
+        frequency_response(m6, "10 rad/s")
+    with pytest.raises(ParameterError, match="method: must be"):
+        frequency_response(m6, [1.0], method="fast")
+    with pytest.raises(ParameterError, match="walls: must be"):
+        sidewall_response(m6, [1.0], walls="three")
+    with pytest.raises(ParameterError, match="cannot be combined"):
+        sidewall_response(m6, [1.0], walls="two", variant="single-contact")
+    with pytest.raises(ParameterError, match="share one dof"):
+        frequency_response([m6, gr.linearize(gr.airtrans(), 4)], [1.0])
+    with pytest.raises(ParameterError, match="LinearModel"):
+        frequency_response("airtrans", [1.0])
+
+
+def test_band_errors_and_units():
+    assert frequency_response(gr.linearize(gr.airtrans()), "2 Hz").f_hz.tolist() == [2.0]
+    with pytest.raises(ParameterError, match="reversed band 10:1"):
+        log_band(10, 1, 5)
+    with pytest.raises(ParameterError, match="empty band"):
+        log_band(1, 1, 5)
+    with pytest.raises(ParameterError, match="fmin must be > 0"):
+        log_band(0, 1, 5)
+    with pytest.raises(ParameterError, match="integer >= 2"):
+        log_band(1, 2, 1)
+    with pytest.raises(UnitError, match="angular"):
+        log_band("1 rad/s", 10, 5)
+    np.testing.assert_allclose(log_band("0.1 Hz", "1 kHz", 3), [0.1, 10, 1000])
