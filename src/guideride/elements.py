@@ -30,10 +30,23 @@ class ElementLaw:
     """
 
     def force(self, s):  # pragma: no cover - interface
+        """The force or torque ``F(s)`` [N or N m], vectorised.
+
+        Parameters
+        ----------
+        s : array_like
+            The element's argument [m, rad or rad/s].
+        """
         raise NotImplementedError
 
     def slope(self, s=0.0):
-        """dF/ds at ``s``, by default a central difference of :meth:`force`."""
+        """dF/ds at ``s``, by default a central difference of :meth:`force`.
+
+        Parameters
+        ----------
+        s : array_like
+            The element's argument [m, rad or rad/s].
+        """
         s = np.asarray(s, dtype=float)
         h = 1e-7 * np.maximum(1.0, np.abs(s))
         return (self.force(s + h) - self.force(s - h)) / (2 * h)
@@ -69,7 +82,13 @@ class LinearLaw(ElementLaw):
 def linear_laws(params) -> dict[str, ElementLaw]:
     """The linear laws of eq. (17) for a parameter set: K1 = k1 X, K2 = k2 X
     (0 for AIRTRANS), K3 = k3 X, K4 = k4 X, C = c alpha, C_t = c_t alpha,
-    B_w = b_w theta'."""
+    B_w = b_w theta'.
+
+    Parameters
+    ----------
+    params : VehicleParameters
+        The vehicle, whose k1 ... b_w are the slopes.
+    """
     return {name: LinearLaw(float(getattr(params, name))) for name in LAW_NAMES}
 
 

@@ -205,6 +205,9 @@ class NonlinearModel:
         Missing groups get the linear law of eq. (17).
     dof : {6, 4}
         6 for the full model, 4 for rigid steering links.
+    external_force : array_like, shape (6,), optional
+        Constant generalised force added to eqs. (1)-(6) [N, N m] (e.g. the
+        centripetal demand in a curve); zero by default.
 
     Notes
     -----
@@ -250,7 +253,17 @@ class NonlinearModel:
         return self.dof
 
     def element_arguments(self, q, qd, u) -> np.ndarray:
-        """The element arguments ``s_e`` [m, rad or rad/s], shape (..., E)."""
+        """The element arguments ``s_e`` [m, rad or rad/s], shape (..., E).
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+            Coordinates [m, rad].
+        qd : array_like, shape (..., n)
+            Their rates [m/s, rad/s].
+        u : array_like, shape (..., 4)
+            Wall displacements u1..u4 [m].
+        """
         z = np.asarray(q, dtype=float) @ self.T.T
         zd = np.asarray(qd, dtype=float) @ self.T.T
         u = np.asarray(u, dtype=float)
@@ -258,7 +271,17 @@ class NonlinearModel:
         return z @ t.a_z.T + zd @ t.a_v.T + u @ t.a_u.T
 
     def element_forces(self, q, qd, u) -> np.ndarray:
-        """Element forces/torques ``F_e(s_e)`` [N or N m], shape (..., E)."""
+        """Element forces/torques ``F_e(s_e)`` [N or N m], shape (..., E).
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+            Coordinates [m, rad].
+        qd : array_like, shape (..., n)
+            Their rates [m/s, rad/s].
+        u : array_like, shape (..., 4)
+            Wall displacements u1..u4 [m].
+        """
         s = self.element_arguments(q, qd, u)
         F = np.empty_like(s)
         for i, law in enumerate(self.table.laws):
@@ -266,19 +289,49 @@ class NonlinearModel:
         return F
 
     def generalized_forces(self, q, qd, u) -> np.ndarray:
-        """Right-hand side of ``M q'' = Q(q, q', u)`` [N, N m], shape (..., n)."""
+        """Right-hand side of ``M q'' = Q(q, q', u)`` [N, N m], shape (..., n).
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+            Coordinates [m, rad].
+        qd : array_like, shape (..., n)
+            Their rates [m/s, rad/s].
+        u : array_like, shape (..., 4)
+            Wall displacements u1..u4 [m].
+        """
         F = self.element_forces(q, qd, u)
         Q6 = F @ self.table.b.T + self.external_force
         return Q6 @ self.P.T
 
     def accelerations(self, q, qd, u) -> np.ndarray:
-        """q'' from the equations of motion [m/s^2, rad/s^2]."""
+        """q'' from the equations of motion [m/s^2, rad/s^2].
+
+        Parameters
+        ----------
+        q : array_like, shape (..., n)
+            Coordinates [m, rad].
+        qd : array_like, shape (..., n)
+            Their rates [m/s, rad/s].
+        u : array_like, shape (..., 4)
+            Wall displacements u1..u4 [m].
+        """
         Q = self.generalized_forces(q, qd, u)
         return np.linalg.solve(self.M, Q[..., None])[..., 0] if Q.ndim > 1 else \
             np.linalg.solve(self.M, Q)
 
     def rhs(self, t, x, u) -> np.ndarray:
-        """State derivative for ``x = (q, q')`` (eqs. 8-14)."""
+        """State derivative for ``x = (q, q')`` (eqs. 8-14).
+
+        Parameters
+        ----------
+        t : float
+            Time [s] (the equations are autonomous; kept for integrators).
+        x : array_like, shape (..., 2 n)
+            State ``(q, q')`` [m, rad, m/s, rad/s].
+        u : array_like, shape (..., 4)
+            Wall displacements u1..u4 [m].
+        """
         x = np.asarray(x, dtype=float)
         n = self.n
         q, qd = x[..., :n], x[..., n:]
@@ -296,6 +349,11 @@ class NonlinearModel:
 
         ``K = -P b diag(k) a_z T``, ``C = -P b diag(k) a_v T``,
         ``G = P b diag(k) a_u``, with ``k`` the laws' slopes at ``s = 0``.
+
+        Parameters
+        ----------
+        ell : float, optional
+            Passenger position ahead of the yaw axis [m]; default ``params.ell``.
         """
         k = self.slopes()
         t = self.table
@@ -381,7 +439,13 @@ class LinearModel:
         return STATE_NAMES_6 if self.dof == 6 else STATE_NAMES_4
 
     def with_ell(self, ell: float) -> LinearModel:
-        """The same model with the passenger at ``ell`` [m]."""
+        """The same model with the passenger elsewhere.
+
+        Parameters
+        ----------
+        ell : float
+            Passenger position ahead of the yaw axis [m].
+        """
         return LinearModel(M=self.M, C=self.C, K=self.K, G=self.G, dof=self.dof,
                            params=self.params, T=self.T, ell=float(ell))
 
@@ -446,7 +510,13 @@ class LinearModel:
 
     # -- exports ------------------------------------------------------
     def to_control(self, outputs=("acceleration",)):
-        """A ``control.StateSpace`` (python-control) with the given outputs."""
+        """A ``control.StateSpace`` (python-control) with the given outputs.
+
+        Parameters
+        ----------
+        outputs : sequence of str
+            Names from :attr:`OUTPUTS` (default: the acceleration at ``ell``).
+        """
         try:
             import control
         except ImportError:  # pragma: no cover
@@ -466,7 +536,13 @@ class LinearModel:
         return bool(np.all(self.poles().real < 0))
 
     def dc_gain(self, name: str = "displacement") -> np.ndarray:
-        """Static gain of an output to each input (K z = G u), shape (4,)."""
+        """Static gain of an output to each input (K z = G u), shape (4,).
+
+        Parameters
+        ----------
+        name : str
+            An output of :attr:`OUTPUTS` (default the displacement at ``ell``).
+        """
         c, d = self.output(name)
         z = np.linalg.solve(self.K, self.G)
         return c[: self.n] @ z + d
@@ -483,12 +559,24 @@ class LinearModel:
 
 
 def x_star(p: VehicleParameters) -> float:
-    """Normalization length x* = m_f g / k1 [m] (Table 2)."""
+    """Normalization length x* = m_f g / k1 [m] (Table 2).
+
+    Parameters
+    ----------
+    p : VehicleParameters
+        The vehicle.
+    """
     return p.m_f * G_STANDARD / p.k1
 
 
 def w_star(p: VehicleParameters) -> float:
-    """Normalization frequency w* = sqrt(k1/m_f) [rad/s] (Table 3)."""
+    """Normalization frequency w* = sqrt(k1/m_f) [rad/s] (Table 3).
+
+    Parameters
+    ----------
+    p : VehicleParameters
+        The vehicle.
+    """
     return float(np.sqrt(p.k1 / p.m_f))
 
 

@@ -43,7 +43,39 @@ GROUPS = {
 @dataclass(frozen=True)
 class NondimensionalGroups:
     """The twelve independent non-dimensional parameters (Table 3) [-],
-    with the normalisation factors x* [m] and w* [rad/s] (Table 4)."""
+    with the normalisation factors x* [m] and w* [rad/s] (Table 4).
+
+    Parameters
+    ----------
+    K3 : float
+        Steering link stiffness ratio k3 / k1 [-].
+    K4 : float
+        Coupling stiffness ratio k4 / k1 [-].
+    d1 : float
+        Guidewheel spacing ratio d1 / d2 [-].
+    r : float
+        Steering link radius ratio r / d2 [-].
+    n : float
+        Steering lever ratio [-].
+    I_w : float
+        Wheel assembly inertia ratio I_w / (r^2 m_f) [-].
+    I : float
+        Vehicle inertia ratio I / (r^2 m_f) [-].
+    B_w : float
+        Steering damping ratio b_w / (r^2 m_f w*) [-].
+    M : float
+        Mass ratio M / m_f [-].
+    C : float
+        Cornering coefficient ratio c d2 / (r^2 m_f w*^2) [-].
+    C_t : float
+        Torque coefficient ratio c_t / (r^2 m_f w*^2) [-].
+    V : float
+        Velocity ratio V / (d2 w*) [-].
+    x_star_m : float
+        x* = m_f g / k1 [m].
+    w_star_rad_s : float
+        w* = sqrt(k1 / m_f) [rad/s].
+    """
 
     K3: float
     K4: float
@@ -67,6 +99,13 @@ class NondimensionalGroups:
         return {k: getattr(self, k) for k in GROUPS}
 
     def replace(self, **changes) -> NondimensionalGroups:
+        """A copy with some groups changed.
+
+        Parameters
+        ----------
+        **changes
+            Keys of :data:`GROUPS` with their new values [-].
+        """
         unknown = set(changes) - set(GROUPS)
         if unknown:
             raise ParameterError(sorted(unknown)[0],
@@ -89,6 +128,15 @@ def _require_symmetric(p: VehicleParameters) -> None:
 
 def nondimensional(params: VehicleParameters) -> NondimensionalGroups:
     """The twelve groups of Table 3 for a front-rear symmetric vehicle.
+
+    Parameters
+    ----------
+    params : VehicleParameters
+        The vehicle (m_r = m_f, r1 = r2, n_f = n_r).
+
+    Returns
+    -------
+    NondimensionalGroups
 
     Raises
     ------
@@ -127,6 +175,8 @@ def from_nondimensional(groups: NondimensionalGroups | dict, *, m_f: float, k1: 
         Passenger position [m] (not a group).
     k2 : float
         Guidebar stop stiffness in the linear range [N/m] (0 in the report).
+    name : str
+        Label of the result.
     """
     g = groups.groups() if isinstance(groups, NondimensionalGroups) else dict(groups)
     missing = [k for k in GROUPS if k not in g]
@@ -158,6 +208,13 @@ class NondimensionalMatrices:
 def nondimensional_matrices(model: LinearModel) -> NondimensionalMatrices:
     """The non-dimensional matrices, computed from the dimensional model.
 
+    Parameters
+    ----------
+    model : LinearModel
+        A model of a front-rear symmetric vehicle (6- or 4-DOF).
+
+    Notes
+    -----
     Row scalings ``R`` are those that give Appendix B.2's / C.3's mass
     matrices their printed form (unit guidebar mass, I_w-bar, M-bar, I-bar):
     6-DOF rows (1), (2), (5): 1/(k1 x*); rows (3), (4): 1/(k1 x* r n);

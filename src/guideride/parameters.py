@@ -158,7 +158,11 @@ class VehicleParameters:
     ell : float
         Passenger position ahead of the yaw axis [m] (eq. 15).
     name : str
-        A label (the preset's name, or ``"custom"``).
+        A label (the preset's name, or ``"custom"``); not compared.
+    laws : object, optional
+        Element-law parameters (:class:`guideride.laws.LawParameters`) of the
+        TOML tables beyond ``[vehicle]``; ``None`` means the documented
+        defaults.
     """
 
     M: float
@@ -242,7 +246,14 @@ class VehicleParameters:
         return cls(**out, name=name, laws=None if base is None else base.laws)
 
     def replace(self, **changes) -> VehicleParameters:
-        """A copy with some parameters changed (numbers in SI or unit strings)."""
+        """A copy with some parameters changed.
+
+        Parameters
+        ----------
+        **changes
+            Keys of :data:`VEHICLE_KEYS` with SI numbers or unit strings
+            (``k1="400 lbf/in"``).
+        """
         return VehicleParameters.from_mapping(changes, name=self.name, base=self)
 
     def to_dict(self) -> dict[str, float]:
@@ -373,6 +384,13 @@ EXTRA_TABLES: dict[str, Any] = {}
 def load_parameters(path: str | os.PathLike) -> VehicleParameters:
     """Read a TOML parameter file.
 
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+
+    Notes
+    -----
     The file has an optional top-level ``preset = "airtrans"`` (the default)
     or ``"none"``, and a ``[vehicle]`` table whose keys are those of
     :data:`VEHICLE_KEYS`; values are SI numbers or strings with units.
@@ -395,7 +413,15 @@ def load_parameters(path: str | os.PathLike) -> VehicleParameters:
 
 
 def loads_parameters(text: str, *, source: str = "<string>") -> VehicleParameters:
-    """Parse the text of a TOML parameter file (see :func:`load_parameters`)."""
+    """Parse the text of a TOML parameter file (see :func:`load_parameters`).
+
+    Parameters
+    ----------
+    text : str
+        The TOML text.
+    source : str
+        Where it came from, for error messages.
+    """
     try:
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
@@ -427,6 +453,13 @@ def loads_parameters(text: str, *, source: str = "<string>") -> VehicleParameter
 def dumps_toml(params: VehicleParameters) -> str:
     """Write a parameter set as TOML, ``preset = "none"``, SI with units.
 
+    Parameters
+    ----------
+    params : VehicleParameters
+        The set to write (its registered extra tables too).
+
+    Notes
+    -----
     Every float is written with ``repr`` so that reading the text back gives
     the identical set.
     """
