@@ -1,0 +1,111 @@
+"""Benchmark: compiled RK4 against scipy solve_ivp on the Figure 5 nonlinear case.
+
+* Ours: ``guideride.simulate(..., method="rk4", dt=1e-4)``, 10 s of the report's
+  Figure 5 case (0.25 in step in both walls, 25 ft/s, airtrans preset, nonlinear
+  laws with their default break points).
+* Peer: scipy ``solve_ivp`` (RK45) with a pure-Python right-hand side on the same
+  model (``NonlinearModel.rhs``, the numpy element table), integrated in the same
+  two pieces (split at the rear guidewheels' step, t = 2 d1 / V). Its tolerance is
+  the loosest of rtol = 1e-3 ... 1e-13 (atol = 1e-3 rtol [m, rad]) that reaches our
+  final-state error against a DOP853 rtol = 1e-12 reference.
+* Ensemble: 1000 vehicles (k1, k4, b_w varied +/-10 %) x 10 s at dt = 1e-3 in one call.
+
+Single thread, best of 3. The last line printed is one JSON object.
+"""
+
+import os
+
+for _v in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_NUM_THREADS"):
+    os.environ[_v] = "1"
+
+import json  # noqa: E402
+import sys  # noqa: E402
+import time  # noqa: E402
+
+import numpy as np  # noqa: E402
+from scipy.integrate import solve_ivp  # noqa: E402
+
+import guideride as gr  # noqa: E402
+from guideride.laws import nonlinear_model  # noqa: E402
+from guideride.profiles import step  # noqa: E402
+from guideride.simulate import simulate  # noqa: E402
+
+T = 10.0
+A = 0.25 * 0.0254
+
+
+def best_of(fn, n=3):
+    best, out = np.inf, None
+    for _ in range(n):
+        t0 = time.perf_counter()
+        out = fn()
+        best = min(best, time.perf_counter() - t0)
+    return best, out
+
+
+def python_solve(model, prof, method, rtol, atol):
+    p = model.params
+    tau = p.tau
+    y = np.zeros(12)
+    nfev = 0
+    for ta, tb in ((0.0, tau), (tau, T)):
+        def rhs(t, x, tb=tb):
+            u = prof.inputs(t, p.V, p.d1, "left" if t >= tb else "right")
+            return model.rhs(t, x, u)
+
+        sol = solve_ivp(rhs, (ta, tb), y, method=method, rtol=rtol, atol=atol)
+        if not sol.success:
+            raise RuntimeError(sol.message)
+        y = sol.y[:, -1]
+        nfev += sol.nfev
+    return y, nfev
+
+
+def main():
+    p = gr.airtrans()
+    model = nonlinear_model(p)
+    prof = step(A)
+    simulate(model, prof, duration=0.01, dt=1e-4)  # compile (cached on disk)
+
+    t_ours, th = best_of(lambda: simulate(model, prof, duration=T, dt=1e-4,
+                                          outputs=("states",), save_dt=0.01))
+    x_ours = th.states[-1]
+    x_ref, _ = python_solve(model, prof, "DOP853", 1e-12, 1e-15)
+    scale = np.linalg.norm(x_ref)
+    err_ours = float(np.linalg.norm(x_ours - x_ref) / scale)
+    print(f"ours: RK4 dt=1e-4, 10 s: {t_ours:.4f} s, final-state rel. error {err_ours:.3g}",
+          file=sys.stderr)
+
+    chosen = None
+    for k in range(3, 14):
+        rtol = 10.0 ** -k
+        x, nfev = python_solve(model, prof, "RK45", rtol, 1e-3 * rtol)
+        err = float(np.linalg.norm(x - x_ref) / scale)
+        print(f"  RK45 rtol=1e-{k}: error {err:.3g}, nfev {nfev}", file=sys.stderr)
+        if err <= err_ours:
+            chosen = (rtol, err, nfev)
+            break
+    if chosen is None:
+        raise SystemExit("solve_ivp RK45 did not reach our error at rtol = 1e-13")
+    rtol, err_peer, nfev = chosen
+    t_peer, _ = best_of(lambda: python_solve(model, prof, "RK45", rtol, 1e-3 * rtol))
+    print(f"peer: solve_ivp RK45 rtol={rtol:g} ({nfev} evaluations): {t_peer:.3f} s, "
+          f"error {err_peer:.3g}", file=sys.stderr)
+
+    rng = np.random.default_rng(1)
+    models = [nonlinear_model(p.replace(k1=p.k1 * f1, k4=p.k4 * f4, b_w=p.b_w * f5))
+              for f1, f4, f5 in rng.uniform(0.9, 1.1, size=(1000, 3))]
+    simulate(models[:2], prof, duration=0.01, dt=1e-3, outputs=("acceleration",))
+    t_ens, th_e = best_of(lambda: simulate(models, prof, duration=T, dt=1e-3,
+                                           outputs=("acceleration",), save_dt=0.01))
+    assert np.all(np.isfinite(th_e.y))
+    print(f"ensemble: 1000 vehicles x 10 s at dt=1e-3: {t_ens:.3f} s", file=sys.stderr)
+    print(json.dumps({"ratio_vs_solve_ivp": t_peer / t_ours,
+                      "final_state_rel_error": err_ours,
+                      "ensemble_1000x10s_seconds": t_ens,
+                      "ours_seconds": t_ours, "solve_ivp_seconds": t_peer,
+                      "solve_ivp_rtol": rtol, "solve_ivp_error": err_peer}))
+
+
+if __name__ == "__main__":
+    main()

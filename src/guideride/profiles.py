@@ -1,0 +1,525 @@
+"""Guideway wall profiles as functions of distance along the guideway.
+
+A *profile* is the lateral displacement of one wall surface as a function of
+the distance ``s`` [m] along the guideway, in the package convention
+(:mod:`guideride.parameters`): **positive to the left for both walls**. A
+:class:`WallProfiles` pairs the left and the right wall. A vehicle at speed
+``V`` samples them at its guidewheels (eqs. 1-2)::
+
+    u1 = left(V t),  u2 = right(V t)                       (front guidewheels)
+    u3 = left(V t - 2 d1),  u4 = right(V t - 2 d1)         (rear guidewheels)
+
+the rear lagging by the guidewheel spacing ``2 d1``, i.e. ``tau = 2 d1 / V``
+(ERRATA: not ``2 d2``). For ``s`` before a profile's start it holds its
+first value (the value before its first feature).
+
+Factories: :func:`step` (Figure 5), :func:`bump`, :func:`sine`,
+:func:`load_profile_csv` (``s_m,left_m,right_m``), :func:`from_arrays`,
+:func:`synthesize` (from a roughness PSD, :mod:`guideride.roughness`) and
+:func:`from_into_channel` (a survey measured positive *into the channel*).
+
+``walls`` selects how an analytic shape ``A f(s)`` is applied: ``"both"``
+(a lateral shift of the guideway, ``left = right = A f``), ``"left"``,
+``"right"``, ``"narrow"`` (both walls into the channel: ``left = -A f``,
+``right = +A f``) or ``"widen"``.
+"""
+
+from __future__ import annotations
+
+import csv
+import math
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+
+from .errors import ParameterError, ParameterFileError
+
+__all__ = [
+    "Profile", "StepProfile", "BumpProfile", "SineProfile", "SampledProfile", "ScaledProfile",
+    "ZeroProfile", "WallProfiles", "step", "bump", "sine", "from_arrays", "load_profile_csv",
+    "synthesize", "from_into_channel", "WALLS",
+]
+
+WALLS = ("both", "left", "right", "narrow", "widen")
+
+
+def _finite(name, v) -> float:
+    try:
+        v = float(v)
+    except (TypeError, ValueError):
+        raise ParameterError(name, f"must be a number, got {v!r}") from None
+    if not math.isfinite(v):
+        raise ParameterError(name, f"must be finite, got {v!r}")
+    return v
+
+
+class Profile:
+    """One wall's lateral displacement ``z(s)`` [m], positive to the left.
+
+    Subclasses implement :meth:`__call__`. ``discontinuities`` lists the
+    ``s`` [m] where the profile jumps (the integrators stop there);
+    ``extent`` is the range ``(s0, s1)`` [m] where data exist (``None``:
+    defined everywhere); ``repeat`` says whether it repeats beyond ``s1``.
+    """
+
+    discontinuities: tuple[float, ...] = ()
+    extent: tuple[float, float] | None = None
+    repeat: bool = False
+
+    def __call__(self, s, side: str = "right"):  # pragma: no cover - interface
+        """Displacement at ``s`` [m]; ``side="left"`` gives the left limit at a jump."""
+        raise NotImplementedError
+
+    def discontinuities_until(self, s_end: float) -> np.ndarray:
+        """Jump locations up to ``s_end`` [m] (periodic ones repeated)."""
+        d = np.asarray(self.discontinuities, dtype=float)
+        return d[d <= s_end]
+
+    def scaled(self, k: float) -> Profile:
+        return ScaledProfile(self, float(k))
+
+
+@dataclass(frozen=True)
+class ZeroProfile(Profile):
+    """A wall that does not move."""
+
+    def __call__(self, s, side="right"):
+        return np.zeros_like(np.asarray(s, dtype=float))
+
+
+@dataclass(frozen=True)
+class ScaledProfile(Profile):
+    """``k * base(s)``."""
+
+    base: Profile
+    k: float
+
+    def __call__(self, s, side="right"):
+        return self.k * self.base(s, side)
+
+    @property
+    def discontinuities(self):
+        return self.base.discontinuities
+
+    @property
+    def extent(self):
+        return self.base.extent
+
+    @property
+    def repeat(self):
+        return self.base.repeat
+
+    def discontinuities_until(self, s_end):
+        return self.base.discontinuities_until(s_end)
+
+
+@dataclass(frozen=True)
+class StepProfile(Profile):
+    """A step of ``amplitude`` [m] at ``s = at`` [m]: 0 before, ``amplitude`` from ``at`` on."""
+
+    amplitude: float
+    at: float = 0.0
+
+    def __call__(self, s, side="right"):
+        s = np.asarray(s, dtype=float)
+        on = (s > self.at) if side == "left" else (s >= self.at)
+        return np.where(on, self.amplitude, 0.0)
+
+    @property
+    def discontinuities(self):
+        return (self.at,)
+
+
+@dataclass(frozen=True)
+class BumpProfile(Profile):
+    """A (1 - cos) bump of height ``amplitude`` [m] and ``length`` [m] from ``at`` [m]."""
+
+    amplitude: float
+    length: float
+    at: float = 0.0
+
+    def __call__(self, s, side="right"):
+        x = (np.asarray(s, dtype=float) - self.at) / self.length
+        inside = (x >= 0) & (x <= 1)
+        return np.where(inside, 0.5 * self.amplitude * (1.0 - np.cos(2 * np.pi * x)), 0.0)
+
+
+@dataclass(frozen=True)
+class SineProfile(Profile):
+    """``amplitude sin(2 pi (s - start)/wavelength + phase)`` for ``s >= start``,
+    holding its first value before."""
+
+    amplitude: float
+    wavelength: float
+    phase: float = 0.0
+    start: float = 0.0
+
+    def __call__(self, s, side="right"):
+        s = np.maximum(np.asarray(s, dtype=float), self.start)
+        return self.amplitude * np.sin(2 * np.pi * (s - self.start) / self.wavelength
+                                       + self.phase)
+
+
+@dataclass(frozen=True, eq=False)
+class SampledProfile(Profile):
+    """A sampled profile, linearly interpolated.
+
+    Before the first sample it holds the first value; beyond the last it
+    holds the last value, or with ``repeat`` repeats with the period
+    ``period`` [m] (default ``s[-1] - s[0]``).
+    """
+
+    s: np.ndarray
+    z: np.ndarray
+    repeat: bool = False
+    period: float | None = None
+    name: str = field(default="sampled")
+
+    def __post_init__(self):
+        s = np.asarray(self.s, dtype=float)
+        z = np.asarray(self.z, dtype=float)
+        if s.ndim != 1 or s.shape != z.shape or s.size < 2:
+            raise ParameterError("s", f"a sampled profile needs 1-D s and z of the same length "
+                                      f">= 2, got shapes {s.shape} and {z.shape}")
+        if not (np.all(np.isfinite(s)) and np.all(np.isfinite(z))):
+            raise ParameterError("s", "sampled profile values must be finite")
+        d = np.diff(s)
+        if np.any(d <= 0):
+            i = int(np.argmax(d <= 0))
+            raise ParameterError("s", f"must increase strictly; s[{i + 1}] = {s[i + 1]!r} "
+                                      f"follows s[{i}] = {s[i]!r}")
+        object.__setattr__(self, "s", s)
+        object.__setattr__(self, "z", z)
+        per = float(s[-1] - s[0]) if self.period is None else float(self.period)
+        if not per >= s[-1] - s[0] - 1e-12 * abs(s[-1]):
+            raise ParameterError("period", f"must be >= the sampled length {s[-1] - s[0]!r}")
+        object.__setattr__(self, "period", per)
+
+    @property
+    def extent(self):
+        return (float(self.s[0]), float(self.s[-1]))
+
+    def _wrap(self, s):
+        s0 = self.s[0]
+        if not self.repeat:
+            return s
+        return np.where(s > s0, s0 + np.mod(s - s0, self.period), s)
+
+    def __call__(self, s, side="right"):
+        s = self._wrap(np.asarray(s, dtype=float))
+        if self.repeat and self.period > self.s[-1] - self.s[0]:
+            ss = np.append(self.s, self.s[0] + self.period)
+            zz = np.append(self.z, self.z[0])
+            return np.interp(s, ss, zz)
+        return np.interp(s, self.s, self.z)
+
+    def discontinuities_until(self, s_end):
+        # repeating with a jump from the last to the first value
+        if (self.repeat and self.period == self.s[-1] - self.s[0]
+                and self.z[-1] != self.z[0]):
+            k = np.arange(1, max(1, int((s_end - self.s[0]) / self.period)) + 1)
+            d = self.s[0] + k * self.period
+            return d[d <= s_end]
+        return np.empty(0)
+
+
+@dataclass(frozen=True)
+class WallProfiles:
+    """The left and right wall profiles of a guideway (the simulation input).
+
+    Attributes
+    ----------
+    left, right : Profile
+        Wall displacements [m], positive to the left.
+    name : str
+        A label (``"step 0.00635 m"``, a file name, ...).
+    """
+
+    left: Profile
+    right: Profile
+    name: str = "profile"
+
+    def inputs(self, t, V: float, d1: float, side: str = "right") -> np.ndarray:
+        """The guidewheel inputs ``(u1, u2, u3, u4)`` at times ``t`` [s], shape (..., 4) [m].
+
+        Parameters
+        ----------
+        t : array_like
+            Times [s].
+        V : float
+            Speed [m/s].
+        d1 : float
+            Half the guidewheel spacing [m]; the rear samples ``s = V t - 2 d1``.
+        side : {"right", "left"}
+            Limit taken at a jump.
+        """
+        t = np.asarray(t, dtype=float)
+        sf = V * t
+        sr = sf - 2.0 * d1
+        return np.stack([self.left(sf, side), self.right(sf, side),
+                         self.left(sr, side), self.right(sr, side)], axis=-1)
+
+    def input_jumps(self, V: float, d1: float, t_end: float) -> np.ndarray:
+        """Times [s] in ``(0, t_end)`` where an input jumps (front and rear)."""
+        s_end = V * t_end
+        d = []
+        for p in (self.left, self.right):
+            js = p.discontinuities_until(s_end)
+            d.extend(js / V)
+            d.extend((js + 2.0 * d1) / V)
+        d = np.unique(np.asarray(d, dtype=float))
+        return d[(d > 0) & (d < t_end)]
+
+    def check_length(self, distance: float) -> None:
+        """Raise when a finite, non-repeating profile ends before ``distance`` [m].
+
+        Raises
+        ------
+        ParameterError
+            Naming the wall, its length and the distance the run travels.
+        """
+        for wall, p in (("left", self.left), ("right", self.right)):
+            ext = p.extent
+            if ext is None or p.repeat:
+                continue
+            if ext[1] < distance - 1e-9 * max(1.0, abs(distance)):
+                raise ParameterError(
+                    "profile", f"the {wall} wall profile {self.name!r} ends at s = {ext[1]:g} m "
+                    f"but the run travels {distance:g} m (V x duration); give a longer "
+                    "profile, a shorter duration, or repeat=True (CLI --repeat)")
+
+
+def _walls(shape: Profile, walls: str, name: str) -> WallProfiles:
+    if walls not in WALLS:
+        raise ParameterError("walls", f"must be one of {', '.join(WALLS)}; got {walls!r}")
+    z = ZeroProfile()
+    left, right = {
+        "both": (shape, shape), "left": (shape, z), "right": (z, shape),
+        "narrow": (shape.scaled(-1.0), shape), "widen": (shape, shape.scaled(-1.0)),
+    }[walls]
+    return WallProfiles(left, right, name=f"{name} ({walls})")
+
+
+def step(amplitude: float, *, at: float = 0.0, walls: str = "both") -> WallProfiles:
+    """A step of ``amplitude`` [m] at ``s = at`` [m] (Figure 5: 0.25 in, both walls).
+
+    With ``walls="both"`` the guideway shifts left by ``amplitude``
+    (``u1 = u2 = amplitude`` once passed). The front guidewheels meet it at
+    ``t = at/V``, the rear ones ``2 d1 / V`` later.
+    """
+    A = _finite("amplitude", amplitude)
+    return _walls(StepProfile(A, _finite("at", at)), walls, f"step {A:g} m")
+
+
+def bump(amplitude: float, length: float, *, at: float = 0.0,
+         walls: str = "both") -> WallProfiles:
+    """A (1 - cos) bump of height ``amplitude`` [m] over ``length`` [m] from ``at`` [m]."""
+    A = _finite("amplitude", amplitude)
+    L = _finite("length", length)
+    if not L > 0:
+        raise ParameterError("length", f"bump length must be > 0 m, got {length!r}")
+    return _walls(BumpProfile(A, L, _finite("at", at)), walls, f"bump {A:g} m x {L:g} m")
+
+
+def sine(amplitude: float, wavelength: float, *, phase: float = 0.0,
+         walls: str = "both") -> WallProfiles:
+    """A sine wave ``amplitude sin(2 pi s / wavelength + phase)`` [m] from ``s = 0``."""
+    A = _finite("amplitude", amplitude)
+    lam = _finite("wavelength", wavelength)
+    if not lam > 0:
+        raise ParameterError("wavelength", f"must be > 0 m, got {wavelength!r}")
+    return _walls(SineProfile(A, lam, _finite("phase", phase)), walls,
+                  f"sine {A:g} m, wavelength {lam:g} m")
+
+
+def from_arrays(s, left, right, *, repeat: bool = False, name: str = "sampled") -> WallProfiles:
+    """Wall profiles from samples ``s`` [m], ``left``, ``right`` [m] (package convention)."""
+    return WallProfiles(SampledProfile(s, left, repeat=repeat, name=name),
+                        SampledProfile(s, right, repeat=repeat, name=name), name=name)
+
+
+def from_into_channel(s, left_into, right_into, *, repeat: bool = False,
+                      name: str = "survey") -> WallProfiles:
+    """Convert a survey measured positive *into the channel* to the package convention.
+
+    A surveyor measures each wall's surface positive when it stands into the
+    channel. The left wall standing in has moved to the right, the right
+    wall standing in has moved to the left, so (positive left for both)::
+
+        left = -left_into,   right = +right_into
+
+    Parameters
+    ----------
+    s : array_like
+        Distance along the guideway [m], strictly increasing.
+    left_into, right_into : array_like
+        Wall surfaces, positive into the channel [m].
+    """
+    return from_arrays(s, -np.asarray(left_into, dtype=float),
+                       np.asarray(right_into, dtype=float), repeat=repeat, name=name)
+
+
+def load_profile_csv(path, *, repeat: bool = False, max_gap_factor: float = 10.0,
+                     into_channel: bool = False) -> WallProfiles:
+    """Read wall profiles from a CSV file with the header ``s_m,left_m,right_m``.
+
+    Parameters
+    ----------
+    path : str or path
+        The file; values in metres, package convention (positive left for
+        both walls) unless ``into_channel``.
+    repeat : bool
+        Repeat the profile beyond its last sample (period ``s[-1] - s[0]``).
+    max_gap_factor : float
+        A spacing of ``s`` larger than this many times the median spacing is
+        reported as a gap in the data (``inf`` accepts any spacing).
+    into_channel : bool
+        The file is a survey positive into the channel (:func:`from_into_channel`).
+
+    Raises
+    ------
+    ParameterFileError
+        Unreadable file, wrong header, empty or non-numeric cells (naming the
+        line and column), non-increasing ``s``, a gap in ``s``, fewer than two rows.
+    """
+    p = Path(path)
+    try:
+        text = p.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise ParameterFileError(f"cannot read profile file {str(p)!r}: {exc.strerror}") from None
+    rows = list(csv.reader(text.splitlines()))
+    while rows and not any(c.strip() for c in rows[-1]):
+        rows.pop()
+    if not rows:
+        raise ParameterFileError(f"{p}: empty profile file; expected header s_m,left_m,right_m")
+    header = [c.strip() for c in rows[0]]
+    if header != ["s_m", "left_m", "right_m"]:
+        raise ParameterFileError(
+            f"{p}: line 1: header must be 's_m,left_m,right_m', got {','.join(header)!r}")
+    data = []
+    for ln, row in enumerate(rows[1:], start=2):
+        if len(row) != 3:
+            raise ParameterFileError(f"{p}: line {ln}: expected 3 cells (s_m,left_m,right_m), "
+                                     f"got {len(row)}")
+        vals = []
+        for col, cell in zip(header, row, strict=True):
+            c = cell.strip()
+            if not c:
+                raise ParameterFileError(f"{p}: line {ln}, column {col}: empty cell (a gap "
+                                         "in the data)")
+            try:
+                v = float(c)
+            except ValueError:
+                raise ParameterFileError(
+                    f"{p}: line {ln}, column {col}: not a number: {c!r}") from None
+            if not math.isfinite(v):
+                raise ParameterFileError(f"{p}: line {ln}, column {col}: not finite: {c!r}")
+            vals.append(v)
+        data.append(vals)
+    if len(data) < 2:
+        raise ParameterFileError(f"{p}: a profile needs at least 2 rows, got {len(data)}")
+    a = np.array(data)
+    s = a[:, 0]
+    ds = np.diff(s)
+    if np.any(ds <= 0):
+        i = int(np.argmax(ds <= 0))
+        raise ParameterFileError(
+            f"{p}: line {i + 3}, column s_m: s must increase strictly; {s[i + 1]!r} follows "
+            f"{s[i]!r}")
+    med = float(np.median(ds))
+    if np.isfinite(max_gap_factor) and np.any(ds > max_gap_factor * med):
+        i = int(np.argmax(ds > max_gap_factor * med))
+        raise ParameterFileError(
+            f"{p}: line {i + 3}, column s_m: gap in the data between s = {s[i]!r} and "
+            f"{s[i + 1]!r} m ({ds[i]:g} m against a median spacing of {med:g} m; "
+            "max_gap_factor sets the limit)")
+    name = p.name
+    if into_channel:
+        return from_into_channel(s, a[:, 1], a[:, 2], repeat=repeat, name=name)
+    return from_arrays(s, a[:, 1], a[:, 2], repeat=repeat, name=name)
+
+
+def synthesize(psd, length: float, *, band: tuple[float, float] = (0.05, 10.0),
+               ds: float | None = None, coherence=0.0, seed=None,
+               repeat: bool = False, name: str | None = None) -> WallProfiles:
+    """Wall profiles synthesised from a roughness PSD.
+
+    Sum of harmonics at ``n_k = k / L`` in the band, amplitude
+    ``sqrt(2 P(n_k) dn)`` (one-sided PSD) and random phase, computed by an
+    inverse FFT. The left wall has exactly the target spectrum at the
+    harmonics; the right wall is ``gamma`` x left + ``sqrt(1 - gamma^2)`` x an
+    independent realisation, ``gamma^2`` being the (magnitude-squared)
+    wall-to-wall coherence, so its spectrum matches in expectation. The
+    result is periodic with period ``L``; it is reproducible for a given ``seed``.
+
+    Parameters
+    ----------
+    psd : Roughness or callable
+        A :class:`guideride.roughness.Roughness` (its ``psd_spatial``) or a
+        callable ``P(n)`` [m^3] of the spatial frequency ``n`` [cycles/m].
+    length : float
+        Profile length ``L`` [m].
+    band : (float, float)
+        ``(Omega_min, Omega_max)`` [cycles/m]; no content outside.
+    ds : float, optional
+        Sample spacing [m]; default ``1 / (8 Omega_max)``.
+    coherence : float or callable
+        Magnitude-squared coherence between the walls, in [0, 1]; a callable
+        of ``n`` for a frequency-dependent one.
+    seed : int, optional
+        Random seed (``numpy.random.default_rng``).
+    repeat : bool
+        Repeat (periodically) beyond ``length``.
+    """
+    P = getattr(psd, "psd_spatial", psd)
+    if not callable(P):
+        raise ParameterError("psd", f"must be a Roughness or a callable P(n), got {psd!r}")
+    L = _finite("length", length)
+    if not L > 0:
+        raise ParameterError("length", f"must be > 0 m, got {length!r}")
+    try:
+        n_lo, n_hi = (float(band[0]), float(band[1]))
+    except (TypeError, ValueError, IndexError):
+        raise ParameterError("band", f"must be (Omega_min, Omega_max) in cycles/m, got "
+                                     f"{band!r}") from None
+    if not (0 < n_lo < n_hi and math.isfinite(n_hi)):
+        raise ParameterError("band", f"need 0 < Omega_min < Omega_max < inf cycles/m, "
+                                     f"got {band!r}")
+    if n_lo < 1.0 / L:
+        raise ParameterError("band", f"Omega_min = {n_lo:g} cycles/m is below 1/length = "
+                                     f"{1.0 / L:g}; make the profile longer")
+    dsv = 1.0 / (8.0 * n_hi) if ds is None else _finite("ds", ds)
+    if not 0 < dsv <= 1.0 / (2.0 * n_hi):
+        raise ParameterError("ds", f"must be in (0, 1/(2 Omega_max)] = (0, {0.5 / n_hi:g}] m, "
+                                   f"got {ds!r}")
+    N = int(math.ceil(L / dsv))
+    N += N % 2
+    dsv = L / N
+    n = np.arange(N // 2 + 1) / L
+    dn = 1.0 / L
+    inb = (n >= n_lo) & (n <= n_hi)
+    amp = np.zeros_like(n)
+    Pn = np.asarray(P(n[inb]), dtype=float)
+    if Pn.shape != n[inb].shape or not np.all(np.isfinite(Pn)) or np.any(Pn < 0):
+        raise ParameterError("psd", "P(n) must return finite values >= 0 of the shape of n")
+    amp[inb] = np.sqrt(2.0 * Pn * dn)
+    if callable(coherence):
+        g2 = np.zeros_like(n)
+        g2[inb] = np.asarray(coherence(n[inb]), dtype=float)
+    else:
+        g2 = np.full_like(n, _finite("coherence", coherence))
+    if np.any(g2 < 0) or np.any(g2 > 1):
+        raise ParameterError("coherence", f"must lie in [0, 1], got {coherence!r}")
+    rng = np.random.default_rng(seed)
+    ph1 = np.exp(2j * np.pi * rng.random(n.size))
+    ph2 = np.exp(2j * np.pi * rng.random(n.size))
+    X1 = amp * ph1
+    X2 = amp * (np.sqrt(g2) * ph1 + np.sqrt(1.0 - g2) * ph2)
+    left = np.fft.irfft(X1 * (N / 2.0), n=N)
+    right = np.fft.irfft(X2 * (N / 2.0), n=N)
+    s = np.arange(N) * dsv
+    label = name or f"synthesized ({getattr(psd, 'name', 'P(n)')}, seed {seed})"
+    return WallProfiles(SampledProfile(s, left, repeat=repeat, period=L, name=label),
+                        SampledProfile(s, right, repeat=repeat, period=L, name=label),
+                        name=label)
