@@ -23,6 +23,14 @@ from .errors import (
     UnitError,
     UnstableSystemError,
 )
+from .frequency import (
+    FrequencyResponse,
+    SidewallResponse,
+    find_peaks,
+    frequency_response,
+    log_band,
+    sidewall_response,
+)
 from .model import LinearModel, NonlinearModel, linearize, w_star, x_star
 from .modes import Modes, modes
 from .nondim import (
@@ -40,6 +48,8 @@ from .parameters import (
     loads_parameters,
     preset,
 )
+from .roughness import Roughness, load_roughness_csv, omega2, omega28, roughness_preset
+from .spectra import Spectrum, acceleration_spectrum, ride_numbers
 
 __version__ = "0.1.0"
 
@@ -52,4 +62,9 @@ __all__ = [
     "NondimensionalGroups", "from_nondimensional", "nondimensional", "nondimensional_matrices",
     "PRESETS", "VehicleParameters", "airtrans", "dumps_toml", "load_parameters",
     "loads_parameters", "preset",
+]
+__all__ += [
+    "FrequencyResponse", "SidewallResponse", "find_peaks", "frequency_response", "log_band",
+    "sidewall_response", "Roughness", "load_roughness_csv", "omega2", "omega28",
+    "roughness_preset", "Spectrum", "acceleration_spectrum", "ride_numbers",
 ]

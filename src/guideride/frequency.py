@@ -134,6 +134,13 @@ def frequency_axis(f_hz, *, name: str = "f_hz") -> np.ndarray:
 def log_band(fmin, fmax, n: int = 1000) -> np.ndarray:
     """``n`` log-spaced frequencies from ``fmin`` to ``fmax`` [Hz], inclusive.
 
+    Parameters
+    ----------
+    fmin, fmax : float or str
+        Band edges [Hz] (a string may carry units: ``"0.1 Hz"``, ``"1 kHz"``).
+    n : int
+        Number of frequencies, >= 2.
+
     Raises
     ------
     ParameterError
@@ -400,7 +407,11 @@ class FrequencyResponse:
     methods : tuple of str
         Method used for each vehicle of the batch (flattened).
     diagnostics : dict
-        ``eigvec_cond`` and ``check_error`` per vehicle when ``method="auto"``.
+        ``eigvec_cond`` (Frobenius condition number of the eigenvector
+        matrix) and ``check_error`` (modal against direct at the check
+        frequencies) per vehicle when ``method="auto"``.
+    batch_shape : tuple of int
+        Shape of the leading batch axes (``()`` for one vehicle).
     """
 
     f_hz: np.ndarray
@@ -412,7 +423,7 @@ class FrequencyResponse:
     methods: tuple = ()
     diagnostics: dict = field(default_factory=dict, repr=False)
     batch_shape: tuple = ()
-    _models: tuple = field(default=(), repr=False)
+    _models: tuple = field(default=(), init=False, repr=False, compare=False)
 
     # -- views ---------------------------------------------------------
     @property
@@ -442,13 +453,34 @@ class FrequencyResponse:
         return np.degrees(np.unwrap(np.angle(self.H), axis=self.H.ndim - 3))
 
     def channel(self, output: str | None = None, input: str | int = 0) -> np.ndarray:  # noqa: A002
-        """The complex response of one output to one input, shape (*batch, nf)."""
+        """The complex response of one output to one input, shape (*batch, nf).
+
+        Parameters
+        ----------
+        output : str, optional
+            Output name; default the first.
+        input : str or int
+            Input name (``"u1"``...) or index; default the first.
+        """
         o = self.outputs.index(output) if output is not None else 0
         i = self.inputs.index(input) if isinstance(input, str) else int(input)
         return self.H[..., o, i]
 
     def plot(self, ax=None, **kwargs):
-        """Magnitude against frequency, log-log (see :func:`guideride.plotting.plot_frf`)."""
+        """Magnitude against frequency, log-log.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new figure by default.
+        **kwargs
+            Passed to :func:`guideride.plotting.plot_frf` (``output``,
+            ``inputs``, ``batch_index``, ``title``).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+        """
         from .plotting import plot_frf
 
         return plot_frf(self, ax=ax, **kwargs)
@@ -471,6 +503,8 @@ class SidewallResponse(FrequencyResponse):
 
     Attributes
     ----------
+    f_hz, H, outputs, inputs, units, method, methods, diagnostics, batch_shape
+        As :class:`FrequencyResponse`; ``H`` is the wall response.
     G : ndarray, complex, shape (*batch, nf, n_out)
         The one-wall response of eq. (46), ``G1 + G3 exp(-j w tau)`` (left
         wall; for a left-right symmetric vehicle the right wall is the same).
@@ -490,7 +524,20 @@ class SidewallResponse(FrequencyResponse):
     components: FrequencyResponse | None = field(default=None, repr=False)
 
     def plot(self, ax=None, **kwargs):
-        """|G| against frequency, log-log (see :func:`guideride.plotting.plot_sidewall`)."""
+        """|G| against frequency, log-log.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new figure by default.
+        **kwargs
+            Passed to :func:`guideride.plotting.plot_sidewall` (``components``,
+            ``mark_delay``, ``output``, ``batch_index``, ``title``, ``label``).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+        """
         from .plotting import plot_sidewall
 
         return plot_sidewall(self, ax=ax, **kwargs)
@@ -553,10 +600,11 @@ def _wrap(bt: _Batch, f, H, methods, diag) -> FrequencyResponse:
     f = f.copy()
     for a in (f, H):
         a.setflags(write=False)
-    return FrequencyResponse(f_hz=f, H=H, outputs=bt.outputs, inputs=INPUT_NAMES,
-                             units=tuple(OUTPUT_UNITS[o] for o in bt.outputs), method=meth,
-                             methods=ms, diagnostics=diag or {}, batch_shape=bt.shape,
-                             _models=tuple(bt.models))
+    r = FrequencyResponse(f_hz=f, H=H, outputs=bt.outputs, inputs=INPUT_NAMES,
+                          units=tuple(OUTPUT_UNITS[o] for o in bt.outputs), method=meth,
+                          methods=ms, diagnostics=diag or {}, batch_shape=bt.shape)
+    object.__setattr__(r, "_models", tuple(bt.models))
+    return r
 
 
 # ----------------------------------------------------------------------
@@ -641,11 +689,13 @@ def sidewall_response(model, f_hz, *, ell: float | None = None, walls: str = "on
         inputs = ("wall_left", "wall_right")
     for a in (H, GL, tau):
         a.setflags(write=False)
-    return SidewallResponse(
+    r = SidewallResponse(
         f_hz=comp.f_hz, H=H, outputs=comp.outputs, inputs=inputs, units=comp.units,
         method=comp.method, methods=comp.methods, diagnostics=comp.diagnostics,
-        batch_shape=comp.batch_shape, _models=comp._models, G=GL, tau=tau, walls=walls,
+        batch_shape=comp.batch_shape, G=GL, tau=tau, walls=walls,
         variant=variant, components=comp)
+    object.__setattr__(r, "_models", comp._models)
+    return r
 
 
 # ----------------------------------------------------------------------
@@ -672,6 +722,7 @@ class Peak:
 
     @property
     def db(self) -> float:
+        """20 log10 of the magnitude [dB]."""
         return 20 * math.log10(self.magnitude) if self.magnitude > 0 else -math.inf
 
     def to_dict(self) -> dict:

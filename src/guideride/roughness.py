@@ -197,7 +197,13 @@ class Roughness:
 
     def normalization(self, V) -> float:
         """The factor of Figures 11-12: ``C V^(p-1)`` (``A V`` for omega2 [m^2/s],
-        ``K V^1.8`` for omega2.8), so that ``P_t(f) = C V^(p-1) / f^p``."""
+        ``K V^1.8`` for omega2.8), so that ``P_t(f) = C V^(p-1) / f^p``.
+
+        Parameters
+        ----------
+        V : float or str
+            Forward speed [m/s].
+        """
         if self.kind != "power":
             raise ParameterError(
                 "roughness", f"{self.name!r} is a table; normalized spectra (Figures 11-12) "
@@ -273,6 +279,10 @@ def power_law(constant, exponent: float, *, name: str | None = None,
         ``C`` [m^(3-p)] (SI number) or a pint string with the cycles implied.
     exponent : float
         ``p`` [-], > 0.
+    name : str, optional
+        Label; default ``"omega<p>"``.
+    source : str
+        Reference for the constant.
     """
     p = float(exponent)
     if not math.isfinite(p) or not p > 0:
@@ -290,6 +300,10 @@ def omega2(A, *, name: str = "omega2", source: str = "") -> Roughness:
     A : float or str
         Roughness constant [m] (m^3 (cycle/m)^2), e.g. ``"4.0e-6 ft"``. The
         report quotes typical values 1e-7 to 1e-3 ft.
+    name : str
+        Label.
+    source : str
+        Reference for the constant.
     """
     C = _k_constant("A", A, 2.0)
     return Roughness(name=name, kind="power", constant=C, exponent=2.0, source=source)
@@ -303,6 +317,10 @@ def omega28(K, *, name: str = "omega2.8", source: str = "") -> Roughness:
     K : float or str
         Roughness constant [m^0.2] = SI of in^2/ft^1.8 (cycles implied), e.g.
         ``"5.7e-5 in^2/ft^1.8"``.
+    name : str
+        Label.
+    source : str
+        Reference for the constant.
     """
     C = _k_constant("K", K, 2.8)
     return Roughness(name=name, kind="power", constant=C, exponent=2.8, source=source)
@@ -320,7 +338,13 @@ ROUGHNESS_PRESETS: dict[str, tuple[str, str, str]] = {
 
 
 def roughness_preset(name: str) -> Roughness:
-    """A named roughness of the report (see :data:`ROUGHNESS_PRESETS`)."""
+    """A named roughness of the report (see :data:`ROUGHNESS_PRESETS`).
+
+    Parameters
+    ----------
+    name : str
+        ``"airtrans-fig11"``, ``"airtrans-800ft"`` or ``"airtrans-150ft"``.
+    """
     if name not in ROUGHNESS_PRESETS:
         raise ParameterError(
             "roughness", f"unknown roughness preset {name!r}; allowed: "
@@ -349,6 +373,10 @@ def roughness_from_table(x, psd, *, kind: str = "spatial", name: str = "table",
     kind : {"spatial", "temporal"}
     speed : float or str, optional
         Temporal tables only: speed at which it was measured [m/s].
+    name : str
+        Label.
+    source : str
+        Where the table came from.
     """
     if kind not in ("spatial", "temporal"):
         raise ParameterError("kind", f"must be 'spatial' or 'temporal', got {kind!r}")

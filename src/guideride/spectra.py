@@ -142,6 +142,10 @@ class Spectrum:
     normalization : ndarray or None
         ``C V^(p-1)`` per vehicle (``A V`` [m^2/s] or ``K V^1.8``), power-law
         roughness only.
+    batch_shape : tuple of int
+        Shape of the leading batch axes of ``psd``.
+    description : str
+        What the spectrum is (output, walls, roughness).
     """
 
     f_hz: np.ndarray
@@ -167,15 +171,29 @@ class Spectrum:
         return lo, hi
 
     def rms(self, fmin=None, fmax=None):
-        """r.m.s. over [fmin, fmax] (default the whole grid) [m/s^2]."""
+        """r.m.s. ``sqrt(int P df)`` over a band [m/s^2].
+
+        Parameters
+        ----------
+        fmin, fmax : float, optional
+            Band edges [Hz]; default the spectrum's whole grid. The band must
+            lie within the grid.
+        """
         self._need_psd("rms")
         lo, hi = self._band(fmin, fmax)
         v = np.sqrt(band_integral(self.f_hz, self.psd, lo, hi))
         return float(v) if np.ndim(v) == 0 else v
 
     def rms_wd(self, fmin=0.5, fmax=80.0):
-        """ISO 2631-1 Wd-weighted r.m.s. over [fmin, fmax] (default 0.5-80 Hz)
-        [m/s^2]; the multiplying factor k is not applied."""
+        """ISO 2631-1 Wd-weighted r.m.s. ``sqrt(int |Wd|^2 P df)`` [m/s^2].
+
+        The multiplying factor k is not applied.
+
+        Parameters
+        ----------
+        fmin, fmax : float
+            Band edges [Hz]; default the standard's 0.5-80 Hz.
+        """
         self._need_psd("rms_wd")
         lo, hi = self._band(fmin, fmax)
         Pw = self.psd * wd_magnitude(self.f_hz) ** 2
@@ -183,8 +201,15 @@ class Spectrum:
         return float(v) if np.ndim(v) == 0 else v
 
     def third_octave(self, fmin=None, fmax=None, *, weighted: bool = False) -> ThirdOctave:
-        """Band r.m.s. in the base-10 one-third-octave bands wholly inside
-        [fmin, fmax] (default the grid) [m/s^2]."""
+        """Band r.m.s. in the base-10 one-third-octave bands [m/s^2].
+
+        Parameters
+        ----------
+        fmin, fmax : float, optional
+            Only bands wholly inside [fmin, fmax] [Hz]; default the grid.
+        weighted : bool
+            Apply the Wd weighting first.
+        """
         self._need_psd("third_octave")
         lo, hi = self._band(fmin, fmax)
         c, low, up, nom = third_octave_bands(lo, hi)
@@ -214,7 +239,20 @@ class Spectrum:
                         description=f"{self.description}, normalized by C V^{p - 1:g}")
 
     def plot(self, ax=None, **kwargs):
-        """The spectrum, log-log (see :func:`guideride.plotting.plot_spectrum`)."""
+        """The spectrum, log-log.
+
+        Parameters
+        ----------
+        ax : matplotlib.axes.Axes, optional
+            Where to draw; a new figure by default.
+        **kwargs
+            Passed to :func:`guideride.plotting.plot_spectrum` (``label``,
+            ``title``, ``bands``, ``batch_index``).
+
+        Returns
+        -------
+        matplotlib.axes.Axes
+        """
         from .plotting import plot_spectrum
 
         return plot_spectrum(self, ax=ax, **kwargs)
@@ -356,8 +394,19 @@ def acceleration_spectrum(model, roughness, f_hz, *, walls: str = "one", coheren
 def ride_numbers(model, roughness, *, n: int = 20001, **kwargs) -> dict:
     """The ride numbers over :data:`STANDARD_BANDS` on a dense log grid.
 
-    Returns ``{"rms_m_s2": {"0.5-80": ., "0.5-8": .}, "rms_wd_m_s2": {...}}``
-    [m/s^2]; keyword arguments go to :func:`acceleration_spectrum`.
+    Parameters
+    ----------
+    model : LinearModel or sequence of LinearModel
+    roughness : Roughness or str
+    n : int
+        Number of log-spaced frequencies over 0.5-80 Hz.
+    **kwargs
+        Passed to :func:`acceleration_spectrum` (``walls``, ``coherence``, ...).
+
+    Returns
+    -------
+    dict
+        ``{"rms_m_s2": {"0.5-80": ., "0.5-8": .}, "rms_wd_m_s2": {...}}`` [m/s^2].
     """
     lo = min(b[0] for b in STANDARD_BANDS.values())
     hi = max(b[1] for b in STANDARD_BANDS.values())
