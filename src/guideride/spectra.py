@@ -376,7 +376,7 @@ def acceleration_spectrum(model, roughness, f_hz, *, walls: str = "one", coheren
                   + 2.0 * (GL * S * np.conj(GR)).real)
     psd = np.maximum(psd, 0.0).reshape(*shape, f.size)
     norm = None
-    if r.kind == "power" and walls == "one":
+    if r.kind == "power" and (walls == "one" or roughness_right is None):
         norm = np.array([r.normalization(V) for V in speeds]).reshape(shape)
     from .frequency import OUTPUT_UNITS
 

@@ -1,0 +1,235 @@
+"""Frequency-domain commands: ``frf`` (eqs. 37-46) and ``spectrum`` (eqs. 47-54).
+
+``guideride frf (--freq F1,F2,... | --band FMIN:FMAX:N) [--output NAME]``
+    ``--json``: ``{"frequency_hz", "output", "units", "G1".."G4", "G"}`` with
+    each response as ``{"re": [...], "im": [...]}``; ``G`` is the one-wall
+    response of eq. (46), ``G1 + G3 exp(-j w 2 d1 / V)``.
+``guideride spectrum --roughness omega2|omega2.8|PRESET|FILE [--roughness-constant Q]
+[--band ...] [--walls one|two --coherence X]``
+    ``--json``: ``{"frequency_hz", "psd", "units", "rms_m_s2", "rms_wd_m_s2",
+    "third_octave"}``; the r.m.s. values are labelled by band, ``"0.5-80"``
+    (ISO 2631-1) and ``"0.5-8"`` (where the report finds the model valid), and
+    are integrated on 20001 log-spaced points over 0.5-80 Hz whatever
+    ``--band`` is. The one-third-octave bands (base 10) are those wholly
+    inside ``--band``.
+
+Both take ``--plot FILE.png`` (written atomically). Frequencies are in Hz.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import click
+import numpy as np
+
+from ..errors import ParameterError
+from ..frequency import OUTPUT_UNITS, frequency_axis, log_band, sidewall_response
+from ..model import linearize
+from . import cli
+from ._common import BadInput, echo_json, resolve_vehicle, shared, write_csv
+
+DEFAULT_FRF_BAND = "0.1:100:1000"
+DEFAULT_SPECTRUM_BAND = "0.1:100:2000"
+
+
+def parse_band(text: str) -> np.ndarray:
+    """``FMIN:FMAX:N`` -> N log-spaced frequencies [Hz]."""
+    parts = str(text).split(":")
+    if len(parts) != 3:
+        raise BadInput(f"--band: expected FMIN:FMAX:N (Hz, log-spaced), got {text!r}")
+    try:
+        n = int(parts[2])
+    except ValueError:
+        raise BadInput(f"--band: N must be an integer, got {parts[2]!r}") from None
+    lo, hi = (_num_or_text(p) for p in parts[:2])
+    try:
+        return log_band(lo, hi, n)
+    except ParameterError as exc:
+        raise BadInput(f"--band {text}: {str(exc).split(': ', 1)[-1]}") from None
+
+
+def parse_freq(text: str) -> np.ndarray:
+    """``F1,F2,...`` -> frequencies [Hz] (numbers in Hz, or with a unit of 1/time)."""
+    items = [t.strip() for t in str(text).split(",")]
+    if not items or any(t == "" for t in items):
+        raise BadInput(f"--freq: expected comma-separated frequencies in Hz, got {text!r}")
+    try:
+        return frequency_axis([_num_or_text(t) for t in items], name="--freq")
+    except ParameterError as exc:
+        raise BadInput(str(exc)) from None
+
+
+def _num_or_text(t):
+    try:
+        return float(t)
+    except ValueError:
+        return t.strip()
+
+
+def _frequencies(freq, band, default):
+    if freq is not None and band is not None:
+        raise BadInput("--freq and --band: give one or the other, not both")
+    if freq is not None:
+        return parse_freq(freq)
+    return parse_band(band if band is not None else default)
+
+
+def _save_plot(path, draw) -> None:
+    from ..plotting import new_axes, save_figure
+
+    fig, ax = new_axes()
+    draw(ax)
+    save_figure(fig, path)
+
+
+def _reim(z) -> dict:
+    z = np.asarray(z)
+    return {"re": z.real.tolist(), "im": z.imag.tolist()}
+
+
+@cli.command("frf")
+@shared
+@click.option("--freq", default=None, help="Comma-separated frequencies [Hz], e.g. 0.5,1,2.")
+@click.option("--band", default=None,
+              help=f"FMIN:FMAX:N, N log-spaced frequencies [Hz] (default {DEFAULT_FRF_BAND}).")
+@click.option("--output", "output", default="acceleration", show_default=True,
+              type=click.Choice(list(OUTPUT_UNITS)), help="Output channel.")
+@click.option("--plot", "plot_file", type=click.Path(dir_okay=False), default=None,
+              help="Write a log-log figure of |G1|, |G3| and |G| (Figures 6-10).")
+def frf_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file, freq, band, output,
+            plot_file):
+    """Transfer functions G1..G4 from the guidewheels to the output (eqs. 37-42) and the
+    one-wall response G = G1 + G3 exp(-j w 2 d1/V) (eq. 46)."""
+    p = resolve_vehicle(params_file, preset_name, speed, ell)
+    f = _frequencies(freq, band, DEFAULT_FRF_BAND)
+    model = linearize(p, int(dof))
+    sw = sidewall_response(model, f, outputs=(output,))
+    H = sw.components.H[:, 0, :]  # (nf, 4)
+    G = sw.G[:, 0]
+    if plot_file:
+        _save_plot(plot_file, lambda ax: sw.plot(ax=ax, components=True,
+                                                 title=f"{p.name}, {dof}-DOF, "
+                                                       f"ell = {p.ell:.3g} m"))
+    if csv_file:
+        cols = ["frequency_hz"] + [f"{n}_{c}" for n in ("G1", "G2", "G3", "G4", "G")
+                                   for c in ("re", "im")]
+        allz = np.column_stack([H, G])
+        rows = [[fi, *np.column_stack([z.real, z.imag]).ravel()] for fi, z in zip(f, allz,
+                                                                                   strict=True)]
+        write_csv(csv_file, cols, rows)
+    if as_json:
+        d = {"frequency_hz": f.tolist(), "output": output, "units": OUTPUT_UNITS[output]}
+        for i in range(4):
+            d[f"G{i + 1}"] = _reim(H[:, i])
+        d["G"] = _reim(G)
+        echo_json(d)
+    elif not csv_file:
+        click.echo(f"# {p.name}, {dof}-DOF, output {output} [{OUTPUT_UNITS[output]} per m], "
+                   f"tau = 2 d1/V = {float(sw.tau):.4g} s")
+        click.echo(f"{'f [Hz]':>12} {'|G1|':>12} {'|G2|':>12} {'|G3|':>12} {'|G4|':>12} "
+                   f"{'|G|':>12}")
+        for fi, h, g in zip(f, np.abs(H), np.abs(G), strict=True):
+            click.echo(f"{fi:12.5g} " + " ".join(f"{x:12.5g}" for x in h) + f" {g:12.5g}")
+
+
+def _roughness_from_options(kind: str, constant, rspeed):
+    from ..roughness import ROUGHNESS_PRESETS, load_roughness_csv, omega2, omega28
+
+    if kind in ("omega2", "omega2.8"):
+        if constant is None:
+            what = "A, e.g. '4.0e-6 ft'" if kind == "omega2" else "K, e.g. '5.7e-5 in^2/ft^1.8'"
+            raise BadInput(f"--roughness {kind} needs --roughness-constant ({what})")
+        c = _num_or_text(constant)
+        return omega2(c) if kind == "omega2" else omega28(c)
+    if constant is not None:
+        raise BadInput(f"--roughness-constant applies to omega2 / omega2.8 only, not {kind!r}")
+    if kind in ROUGHNESS_PRESETS:
+        from ..roughness import roughness_preset
+
+        return roughness_preset(kind)
+    path = Path(kind)
+    if path.suffix.lower() == ".csv" or path.exists():
+        return load_roughness_csv(path, speed=None if rspeed is None else _num_or_text(rspeed))
+    raise BadInput(f"--roughness: unknown model {kind!r}; allowed: omega2, omega2.8, "
+                   f"{', '.join(ROUGHNESS_PRESETS)}, or a CSV file")
+
+
+@cli.command("spectrum")
+@shared
+@click.option("--roughness", "roughness", required=True,
+              help="omega2 | omega2.8 | airtrans-fig11 | airtrans-800ft | airtrans-150ft | "
+                   "FILE.csv (header f_hz,psd_m2_per_hz or n_cycles_per_m,psd_m3).")
+@click.option("--roughness-constant", "rconst", default=None,
+              help="A for omega2 (e.g. '4.0e-6 ft'), K for omega2.8 (e.g. "
+                   "'5.7e-5 in^2/ft^1.8'); bare number: SI.")
+@click.option("--roughness-speed", "rspeed", default=None,
+              help="Speed at which a temporal (f_hz) roughness table was measured.")
+@click.option("--freq", default=None, help="Comma-separated frequencies [Hz] (> 0).")
+@click.option("--band", default=None,
+              help=f"FMIN:FMAX:N, log-spaced [Hz] (default {DEFAULT_SPECTRUM_BAND}).")
+@click.option("--walls", type=click.Choice(["one", "two"]), default="one", show_default=True,
+              help="One wall in contact (eq. 48) or both (eq. 47).")
+@click.option("--coherence", default=None, type=float,
+              help="Real signed coherence of the two walls in [-1, 1] (with --walls two).")
+@click.option("--normalized", is_flag=True,
+              help="Plot P_y/(A V) or P_y/(K V^1.8) (Figures 11-12) instead of P_y.")
+@click.option("--plot", "plot_file", type=click.Path(dir_okay=False), default=None,
+              help="Write a log-log figure of the spectrum.")
+def spectrum_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file, roughness, rconst,
+                 rspeed, freq, band, walls, coherence, normalized, plot_file):
+    """Lateral acceleration PSD for a guideway roughness (eqs. 47-54), with r.m.s. and
+    ISO 2631-1 Wd-weighted r.m.s. over 0.5-80 Hz and 0.5-8 Hz, and one-third-octave bands."""
+    from ..spectra import STANDARD_BANDS, acceleration_spectrum, third_octave_bands
+
+    if walls == "two" and coherence is None:
+        raise BadInput("--walls two needs --coherence X (a real signed coherence in [-1, 1])")
+    if walls == "one" and coherence is not None:
+        raise BadInput("--coherence applies to --walls two only")
+    p = resolve_vehicle(params_file, preset_name, speed, ell)
+    f = _frequencies(freq, band, DEFAULT_SPECTRUM_BAND)
+    r = _roughness_from_options(roughness, rconst, rspeed)
+    model = linearize(p, int(dof))
+    kw = dict(walls=walls, coherence=coherence)
+    spec = acceleration_spectrum(model, r, f, **kw)
+    lo = min(b[0] for b in STANDARD_BANDS.values())
+    hi = max(b[1] for b in STANDARD_BANDS.values())
+    dense = acceleration_spectrum(model, r, log_band(lo, hi, 20001), **kw)
+    ride = dense.ride_numbers()
+    centre = third_octave_bands(f[0], f[-1])[0] if f.size > 1 else np.zeros(0)
+    if centre.size:
+        grid = acceleration_spectrum(model, r, log_band(f[0], f[-1], 20001), **kw)
+        to = grid.third_octave(f[0], f[-1])
+        third = to.to_dict()
+    else:
+        third = {"centre_hz": [], "rms_m_s2": []}
+    norm = spec.normalized() if spec.normalization is not None else None
+    if plot_file:
+        if normalized and norm is None:
+            raise BadInput("--normalized needs a power-law roughness (omega2 / omega2.8 or "
+                           "an airtrans preset), not a table")
+        shown = norm if normalized else spec
+        _save_plot(plot_file, lambda ax: shown.plot(ax=ax, label=r.name,
+                                                    title=f"{p.name}, {dof}-DOF, "
+                                                          f"ell = {p.ell:.3g} m, {walls} wall(s)"))
+    if csv_file:
+        cols = ["frequency_hz", "psd_m2_s4_per_hz"]
+        data = [f, spec.psd]
+        if norm is not None:
+            cols.append("psd_over_AV_1_s2" if abs(r.exponent - 2) < 1e-12
+                        else f"psd_over_KV{r.exponent - 1:g}_s{r.exponent - 4:g}")
+            data.append(norm.psd)
+        write_csv(csv_file, cols, np.column_stack(data).tolist())
+    if as_json:
+        echo_json({"frequency_hz": f.tolist(), "psd": spec.psd.tolist(), "units": spec.units,
+                   "rms_m_s2": ride["rms_m_s2"], "rms_wd_m_s2": ride["rms_wd_m_s2"],
+                   "third_octave": third})
+    elif not csv_file:
+        click.echo(f"# {p.name}, {dof}-DOF, ell = {p.ell:.4g} m, V = {p.V:.4g} m/s, "
+                   f"{walls} wall(s); {r.describe()}")
+        for band_name in STANDARD_BANDS:
+            click.echo(f"rms {band_name} Hz: {ride['rms_m_s2'][band_name]:.5g} m/s^2   "
+                       f"Wd-weighted: {ride['rms_wd_m_s2'][band_name]:.5g} m/s^2")
+        click.echo(f"{'f [Hz]':>12} {'PSD [(m/s^2)^2/Hz]':>20}")
+        for fi, pi in zip(f, spec.psd, strict=True):
+            click.echo(f"{fi:12.5g} {pi:20.6g}")

@@ -1,0 +1,163 @@
+"""CLI contract of ``frf`` and ``spectrum`` (issue 3): JSON shapes, CSV, --plot, exit codes."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+import pytest
+
+import guideride as gr
+from guideride.cli import main
+from guideride.frequency import frequency_response, sidewall_response
+from guideride.spectra import ride_numbers
+
+FRF_KEYS = {"frequency_hz", "output", "units", "G1", "G2", "G3", "G4", "G"}
+SPEC_KEYS = {"frequency_hz", "psd", "units", "rms_m_s2", "rms_wd_m_s2", "third_octave"}
+
+
+def run(capsys, *argv):
+    rc = main(list(argv))
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+def bad(capsys, *argv):
+    rc, out, err = run(capsys, *argv)
+    assert rc == 2, (out, err)
+    assert out == ""
+    assert err.count("\n") == 1 and "Traceback" not in err
+    return err
+
+
+def test_frf_json_contract(capsys):
+    rc, out, _ = run(capsys, "frf", "--freq", "0.5,1,2", "--json")
+    assert rc == 0
+    d = json.loads(out)
+    assert set(d) == FRF_KEYS
+    assert d["frequency_hz"] == [0.5, 1.0, 2.0]
+    assert d["output"] == "acceleration" and d["units"] == "1/s^2"
+    m = gr.linearize(gr.airtrans())
+    H = frequency_response(m, [0.5, 1, 2]).H[:, 0, :]
+    G = sidewall_response(m, [0.5, 1, 2]).G[:, 0]
+    for i in range(4):
+        assert set(d[f"G{i + 1}"]) == {"re", "im"}
+        np.testing.assert_allclose(np.array(d[f"G{i + 1}"]["re"]) + 1j * np.array(
+            d[f"G{i + 1}"]["im"]), H[:, i], rtol=1e-15)
+    np.testing.assert_allclose(np.array(d["G"]["re"]) + 1j * np.array(d["G"]["im"]), G,
+                               rtol=1e-15)
+
+
+def test_frf_band_output_and_vehicle_options(capsys):
+    rc, out, _ = run(capsys, "frf", "--band", "0.1:10:5", "--output", "theta_f", "--dof", "4",
+                     "--ell", "0 in", "--speed", "15 ft/s", "--json")
+    assert rc == 0
+    d = json.loads(out)
+    np.testing.assert_allclose(d["frequency_hz"], np.geomspace(0.1, 10, 5))
+    assert d["output"] == "theta_f" and d["units"] == "rad/m"
+    assert len(d["G"]["re"]) == 5
+
+
+def test_frf_text_and_csv(capsys, tmp_path):
+    rc, out, _ = run(capsys, "frf", "--band", "1:10:3")
+    assert rc == 0 and "tau = 2 d1/V = 0.72 s" in out and "|G|" in out
+    csv = tmp_path / "g.csv"
+    rc, out, _ = run(capsys, "frf", "--freq", "1,2", "--csv", str(csv))
+    assert rc == 0 and out == ""
+    lines = csv.read_text().splitlines()
+    assert lines[0].split(",")[:3] == ["frequency_hz", "G1_re", "G1_im"]
+    assert lines[0].split(",")[-2:] == ["G_re", "G_im"] and len(lines) == 3
+
+
+def test_frf_plot_is_written_atomically(capsys, tmp_path):
+    png = tmp_path / "fig" / "G.png"
+    rc, _, _ = run(capsys, "frf", "--band", "0.1:30:300", "--plot", str(png))
+    assert rc == 0
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert [p.name for p in png.parent.iterdir()] == ["G.png"]  # no temporary left
+
+
+@pytest.mark.parametrize("argv, msg", [
+    (["--freq", "10 rad/s"], "angular frequency"),
+    (["--freq", "1,,2"], "comma-separated"),
+    (["--band", "10:1:5"], "reversed band"),
+    (["--band", "1:1:5"], "empty band"),
+    (["--band", "1:10"], "FMIN:FMAX:N"),
+    (["--band", "1:10:x"], "N must be an integer"),
+    (["--band", "1:10:5", "--freq", "1"], "not both"),
+    (["--band", "0:10:5"], "fmin must be > 0"),
+    (["--freq", "1", "--speed", "3 Hz"], "V: must be a speed"),
+])
+def test_frf_bad_input(capsys, argv, msg):
+    assert msg in bad(capsys, "frf", *argv)
+
+
+def test_spectrum_json_contract(capsys):
+    rc, out, _ = run(capsys, "spectrum", "--roughness", "airtrans-800ft", "--band", "0.2:50:40",
+                     "--json")
+    assert rc == 0
+    d = json.loads(out)
+    assert set(d) == SPEC_KEYS
+    assert d["units"] == "(m/s^2)^2/Hz" and len(d["psd"]) == len(d["frequency_hz"]) == 40
+    for key in ("rms_m_s2", "rms_wd_m_s2"):
+        assert set(d[key]) == {"0.5-80", "0.5-8"}
+    ref = ride_numbers(gr.linearize(gr.airtrans()), "airtrans-800ft")
+    assert d["rms_m_s2"]["0.5-80"] == pytest.approx(ref["rms_m_s2"]["0.5-80"], rel=1e-12)
+    assert d["rms_wd_m_s2"]["0.5-8"] == pytest.approx(ref["rms_wd_m_s2"]["0.5-8"], rel=1e-12)
+    t = d["third_octave"]
+    assert set(t) == {"centre_hz", "rms_m_s2"} and len(t["centre_hz"]) == len(t["rms_m_s2"])
+    assert t["centre_hz"][0] == pytest.approx(0.251189, rel=1e-5)
+    assert t["centre_hz"][-1] == pytest.approx(39.8107, rel=1e-5)
+
+
+def test_spectrum_constant_equals_preset(capsys):
+    _, a, _ = run(capsys, "spectrum", "--roughness", "omega2.8", "--roughness-constant",
+                  "5.7e-5 in^2/ft^1.8", "--freq", "1,2", "--json")
+    _, b, _ = run(capsys, "spectrum", "--roughness", "airtrans-800ft", "--freq", "1,2", "--json")
+    assert json.loads(a)["psd"] == pytest.approx(json.loads(b)["psd"], rel=1e-12)
+
+
+def test_spectrum_two_walls_file_csv_and_plot(capsys, tmp_path):
+    rc, out, _ = run(capsys, "spectrum", "--roughness", "airtrans-fig11", "--walls", "two",
+                     "--coherence", "1", "--freq", "1,2", "--json")
+    _, one, _ = run(capsys, "spectrum", "--roughness", "airtrans-fig11", "--freq", "1,2",
+                    "--json")
+    assert rc == 0
+    np.testing.assert_allclose(json.loads(out)["psd"], 4 * np.array(json.loads(one)["psd"]),
+                               rtol=1e-12)
+    table = tmp_path / "r.csv"
+    n = np.geomspace(1e-3, 100, 50)
+    table.write_text("n_cycles_per_m,psd_m3\n" + "\n".join(
+        f"{float(x)!r},{float(1e-7 / x**2)!r}" for x in n))
+    csv, png = tmp_path / "s.csv", tmp_path / "s.png"
+    rc, _, _ = run(capsys, "spectrum", "--roughness", str(table), "--band", "0.5:80:50",
+                   "--csv", str(csv), "--plot", str(png))
+    assert rc == 0 and png.read_bytes()[:4] == b"\x89PNG"
+    assert csv.read_text().splitlines()[0] == "frequency_hz,psd_m2_s4_per_hz"
+    png2 = tmp_path / "n.png"
+    rc, out, _ = run(capsys, "spectrum", "--roughness", "airtrans-fig11", "--normalized",
+                     "--plot", str(png2))
+    assert rc == 0 and png2.exists() and "Wd-weighted" in out
+
+
+def test_spectrum_unstable_vehicle(capsys, tmp_path):
+    f = tmp_path / "v.toml"
+    f.write_text('[vehicle]\nb_w = "0 N*m*s/rad"\n')
+    err = bad(capsys, "spectrum", "--roughness", "airtrans-fig11", "--params", str(f))
+    assert "unstable" in err and "mode" in err
+
+
+@pytest.mark.parametrize("argv, msg", [
+    (["--roughness", "omega2"], "needs --roughness-constant"),
+    (["--roughness", "airtrans-800ft", "--roughness-constant", "1e-6"], "omega2 / omega2.8 only"),
+    (["--roughness", "cobbles"], "unknown model 'cobbles'"),
+    (["--roughness", "missing.csv"], "cannot read"),
+    (["--roughness", "omega2", "--roughness-constant", "1 s"], "A: must be"),
+    (["--roughness", "airtrans-fig11", "--walls", "two"], "needs --coherence"),
+    (["--roughness", "airtrans-fig11", "--coherence", "0.5"], "--walls two only"),
+    (["--roughness", "airtrans-fig11", "--walls", "two", "--coherence", "2"], "[-1, 1]"),
+    (["--roughness", "airtrans-fig11", "--freq", "0,1"], "frequencies > 0 Hz"),
+    (["--roughness", "airtrans-fig11", "--freq", "2,1"], "strictly increasing"),
+])
+def test_spectrum_bad_input(capsys, argv, msg):
+    assert msg in bad(capsys, "spectrum", *argv)
