@@ -217,3 +217,22 @@ def test_console_script_contract():
                        text=True, timeout=120)
     assert r.returncode == 0
     check_schema(json.loads(r.stdout), 4)
+
+
+def test_shared_plumbing(tmp_path):
+    import math
+
+    from guideride.cli._common import atomic_write, dumps_json, quantity, write_csv
+
+    assert quantity("speed", "25 ft/s", "speed") == pytest.approx(7.62)
+    assert quantity("speed", "3", "speed") == 3.0  # bare: SI
+    p = atomic_write(tmp_path / "sub" / "a.txt", "hello")
+    assert p.read_text() == "hello" and not list(p.parent.glob(".a.txt.*"))
+    write_csv(tmp_path / "t.csv", ["a", "b"], [[1, 0.1], ["x", 2.5]])
+    assert (tmp_path / "t.csv").read_text() == "a,b\n1,0.1\nx,2.5\n"
+    import numpy as np
+
+    assert json.loads(dumps_json({"a": np.float64(1.5), "b": np.arange(2), "c": (np.int64(3),)}))\
+        == {"a": 1.5, "b": [0, 1], "c": [3]}
+    with pytest.raises(RuntimeError, match="non-finite"):
+        dumps_json({"a": math.nan})
