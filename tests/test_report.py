@@ -28,8 +28,15 @@ TABLES = list(range(1, 9))
 
 @pytest.fixture(scope="module")
 def fast_report(tmp_path_factory):
-    out = tmp_path_factory.mktemp("rep") / "report"
-    res = reproduce(out, fast=True, progress=False)
+    """One fast reproduction, with a synthetic measured spectrum calibrated at 1 Hz
+    (the report's measured spectra are not available)."""
+    base = tmp_path_factory.mktemp("rep")
+    f = np.logspace(-1, 1.5, 80)
+    meas = base / "meas.csv"
+    meas.write_text("f_hz,psd_m2_s4_per_hz\n"
+                    + "".join(f"{float(x)!r},{1e-3 / float(x)!r}\n" for x in f))
+    out = base / "report"
+    res = reproduce(out, fast=True, measured=meas, calibrate_at_hz=1.0, progress=False)
     return out, res
 
 
@@ -53,6 +60,7 @@ def test_files_present(fast_report):
     assert (out / "data" / "sensitivity.nc").is_file()
     # nothing left over from the build
     assert not [p for p in out.parent.iterdir() if p.name.startswith(".report")]
+    assert (out / "data" / "figure12_measured.csv").is_file()
 
 
 def test_results_json_tables(fast_report):
@@ -151,12 +159,8 @@ def test_sensitivity_in_results(fast_report):
         assert s["comparison"][metric]["statement"]
 
 
-def test_measured_overlay_calibrated(tmp_path):
-    f = np.logspace(-1, 1.5, 80)
-    path = tmp_path / "meas.csv"
-    path.write_text("f_hz,psd_m2_s4_per_hz\n" + "".join(f"{x!r},{1e-3 / x!r}\n" for x in f))
-    out = tmp_path / "rep"
-    res = reproduce(out, fast=True, measured=path, calibrate_at_hz=1.0, progress=False)
+def test_measured_overlay_calibrated(fast_report):
+    out, res = fast_report
     head, d = _csv(out / "data" / "figure11_measured.csv")
     assert head == ["f_hz", "psd_normalized"]
     f11 = next(fg for fg in res.figures if fg.number == 11)
@@ -221,6 +225,8 @@ def test_sigint_leaves_no_partial_report_and_rerun_completes(tmp_path):
     finally:
         if proc.poll() is None:
             proc.kill()
+            proc.wait()
+        proc.stderr.close()
     assert "Figure 6" in seen, seen
     assert rc != 0
     assert not (out / "index.html").exists()

@@ -147,13 +147,22 @@ def _fig_png(fig, dpi: int) -> bytes:
 def _new_fig(w=7.0, h=4.2):
     from matplotlib.figure import Figure as MplFigure
 
-    fig = MplFigure(figsize=(w, h), layout="constrained")
+    fig = MplFigure(figsize=(w, h))  # fixed margins: constrained layout is slow
+    fig.subplots_adjust(left=0.11, right=0.975, bottom=0.12, top=0.92)
     return fig, fig.add_subplot(1, 1, 1)
 
 
 def _loglog_axes(ax, xlabel, ylabel, title):
+    from matplotlib.ticker import LogLocator, NullFormatter
+
     ax.set_xscale("log")
     ax.set_yscale("log")
+    for axis in (ax.xaxis, ax.yaxis):
+        axis.set_minor_formatter(NullFormatter())
+    lo, hi = ax.get_ylim()
+    if hi / lo > 1e6:  # many decades: label every other decade, no minor grid
+        ax.yaxis.set_major_locator(LogLocator(base=10, numticks=8))
+        ax.yaxis.set_minor_locator(LogLocator(base=10, subs=(), numticks=8))
     ax.set_xlabel(xlabel)
     ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize="medium")
@@ -399,7 +408,13 @@ def figure5(p: VehicleParameters, s: Settings) -> tuple[Figure, dict]:
     data = {"columns": ["t_s", "y_linear_m_s2", "y_nonlinear_m_s2"],
             "rows": np.column_stack([t_l[:n], y_l[:n], np.interp(t_l[:n], t_n, y_n)])}
     i = int(np.argmax(np.abs(y_l)))
+    dev = float(np.max(np.abs(np.interp(t_l, t_n, y_n) - y_l)) / np.max(np.abs(y_l)))
     notes = [f"Linear: largest |y| = {abs(y_l[i]):.3f} m/s^2 at t = {t_l[i]:.3f} s.",
+             f"Largest |nonlinear - linear| = {dev:.2g} of the linear peak"
+             + (": with the default element laws this step stays inside every law's "
+                "linear range, so the curves coincide. The report's nonlinear curve has "
+                "slightly higher frequency content; its break points are not printed."
+                if dev < 1e-3 else "."),
              "The nonlinear element laws' break points are not printed in the report "
              "(Figures 2-4); the curve uses the package's documented default laws."]
     return Figure(5, "Step response, linear and nonlinear",
@@ -468,8 +483,8 @@ def _spectrum_figure(number, p, s, preset, measured=None):
     rough = roughness_preset(preset)
     m = linearize(p, dof=6, ell=0.0)
     spec = acceleration_spectrum(m, rough, f)
-    norm = rough.normalization(p.V)
-    pn = np.asarray(spec.psd, dtype=float).reshape(len(f)) / norm
+    norm = float(np.asarray(spec.normalization))
+    pn = np.asarray(spec.normalized().psd, dtype=float).reshape(len(f))
     label = "P_y/(A V)" if rough.exponent == 2 else "P_y/(K V^1.8)"
     cols, data = ["f_hz", "psd_normalized"], [f, pn]
     fig, ax = _new_fig()
@@ -651,21 +666,10 @@ def _sensitivity_html(study) -> str:
 
 def _sensitivity_explanation(study) -> str:
     """Why a metric may disagree with the report (computed, not written in)."""
-    comp = study.comparison()
-    parts = []
-    for m in ("rms_ratio", "db_change"):
-        if not comp[m]["top3_matches_report"]:
-            parts.append(m)
-    base = ("Each group's effect is the larger of its low and high cases. The perturbations "
-            "of Table 8 are not of equal size (V-bar is tripled, K4-bar multiplied by 2.7, "
-            "B_w-bar changed by 30 %), so a ranking compares the report's chosen cases, not "
-            "per-unit sensitivities. ")
-    if parts:
-        return base + (f"Under {', '.join(parts)} the computed top three differ from the "
-                       "report's r, n, V: the report judged by eye from log-log plots over "
-                       "its whole frequency range, while these metrics weigh only 0.5-8 Hz; "
-                       "the page reports the computed ranking as it is.")
-    return base + "Under both headline metrics the computed top three are the report's."
+    return ("Each group's effect is the larger of its low and high cases; Table 8's "
+            "perturbations are not of equal size (V-bar x3, K4-bar x2.7, B_w-bar +/-30 %), "
+            "so a ranking compares the report's chosen cases, not per-unit sensitivities. "
+            + study.explanation())
 
 
 def _index_html(tables, figures, study, summary, notes) -> str:

@@ -269,15 +269,14 @@ def _analyse(p: VehicleParameters, analysis: str, *, f_hz, roughness, ell, dof, 
     if analysis == "G":
         return {"G_abs": _sidewall_abs(model, f_hz)}
     s = _spectrum(model, roughness, f_hz)
-    norm = roughness.normalization(p.V)
+    norm = float(np.asarray(s.normalization))
     out = {"rms_m_s2": float(s.rms(*band)), "rms_normalized": float(s.rms(*band)) /
            math.sqrt(norm)}
     if analysis in ("spectrum", "rms_wd"):
         out["rms_wd_m_s2"] = float(s.rms_wd(*band))
     if analysis == "spectrum":
-        psd = np.asarray(s.psd, dtype=float).reshape(len(f_hz))
-        out["psd"] = psd
-        out["psd_normalized"] = psd / norm
+        out["psd"] = np.asarray(s.psd, dtype=float).reshape(len(f_hz))
+        out["psd_normalized"] = np.asarray(s.normalized().psd, dtype=float).reshape(len(f_hz))
     return out
 
 
@@ -507,8 +506,44 @@ class SensitivityResult:
                            "statement": text}
         return out
 
+    def explanation(self) -> str:
+        """Why a headline metric's ranking differs from the report's, from the numbers.
+
+        For each of the report's dominant groups that a metric does not put in
+        its top three, and each group it puts there instead: the largest RMS
+        change, the mean log-spectrum change and where the body modes move.
+        """
+        comp = self.comparison()
+        dominant = report_values()["table8"]["conclusion"]["dominant"]
+        out = []
+        for metric in self.HEADLINE:
+            c = comp[metric]
+            if c["top3_matches_report"]:
+                out.append(f"Under {metric} the computed top three are the report's "
+                           f"({', '.join(c['ranking'][:3])}).")
+                continue
+            top3 = c["ranking"][:3]
+            lines = [f"Under {metric} the computed ranking differs from the report's:"]
+            for g in [x for x in dominant if x not in top3] + [x for x in top3
+                                                                 if x not in dominant]:
+                m = self.metrics[g]
+                f0 = m["f_body_modes_nominal_hz"]
+                cases = "; ".join(
+                    f"{lv} {m[lv]['value']:.4g}: RMS x{m[lv]['rms_ratio']:.3f}, "
+                    f"{m[lv]['db_change']:.2f} dB, body modes "
+                    f"{m[lv]['f_body_modes_hz'][0]:.2f}/{m[lv]['f_body_modes_hz'][1]:.2f} Hz"
+                    for lv in ("low", "high"))
+                lines.append(f"{g} (nominal body modes {f0[0]:.2f}/{f0[1]:.2f} Hz) {cases}.")
+            lines.append("The RMS weighs the area under the spectrum over the band, where "
+                         "rises and falls at different frequencies cancel; the dB metric "
+                         "counts every change of shape. The report judged its figures by "
+                         "eye, i.e. by shape, which the dB metric follows.")
+            out.append(" ".join(lines))
+        return " ".join(out)
+
     def to_dict(self) -> dict:
         return {"band_hz": list(self.band_hz), "nominal_groups": self.nominal_groups,
+                "explanation": self.explanation(),
                 "design": {g: list(v) for g, v in table8_design().items()},
                 "metrics": self.metrics, "rankings": self.rankings,
                 "comparison": self.comparison(),
@@ -603,6 +638,17 @@ def table8_study(*, base: VehicleParameters | None = None, f_hz=None, roughness=
     for k, v in cols.items():
         ds[k] = ("case", v, {"units": "-" if "ratio" in k else "dB",
                              "band_hz": f"{band[0]}-{band[1]}"})
+    # the two body modes of each case (to explain reshaping against level changes)
+    f12 = np.array([[u.frequency_hz for u in compute_modes(linearize(
+        vary(base, {f"{par[i]}_bar": float(ds["value"].values[i])} if i else {}),
+        dof=dof, ell=ell)).undamped[:2]] for i in range(n)])
+    ds["f_body_modes_hz"] = (("case", "body_mode"), f12, {"units": "Hz",
+                             "long_name": "undamped modes 1-2 (lateral, yaw)"})
+    for g in metrics:
+        for lvl in ("low", "high"):
+            i = next(i for i in range(n) if par[i] == g and levels[i] == lvl)
+            metrics[g][lvl]["f_body_modes_hz"] = [float(x) for x in f12[i]]
+        metrics[g]["f_body_modes_nominal_hz"] = [float(x) for x in f12[0]]
     ds.attrs["study"] = "Smith & Tsao 1976, Table 8 (one at a time, non-dimensional form)"
     return SensitivityResult(ds, metrics, rankings, nominal_groups,
                              (float(band[0]), float(band[1])))
