@@ -666,8 +666,11 @@ def _sensitivity_html(study) -> str:
 
 def _sensitivity_explanation(study) -> str:
     """Why a metric may disagree with the report (computed, not written in)."""
-    return ("Each group's effect is the larger of its low and high cases; Table 8's "
-            "perturbations are not of equal size (V-bar x3, K4-bar x2.7, B_w-bar +/-30 %), "
+    factors = ", ".join(
+        f"{g} x{m['low']['value'] / m['nominal']:.2f}/x{m['high']['value'] / m['nominal']:.2f}"
+        for g, m in study.metrics.items())
+    return ("Each group's effect is the larger of its low and high cases. Table 8's "
+            f"perturbations (low/high against nominal: {factors}) are not of equal size, "
             "so a ranking compares the report's chosen cases, not per-unit sensitivities. "
             + study.explanation())
 
@@ -690,6 +693,9 @@ def _index_html(tables, figures, study, summary, notes) -> str:
         f"{summary['notable_explained']} differ by more than 1 % (shapes: 0.02) and are "
         f"explained by ERRATA; {summary['notable_unexplained']} differ and are not.</li>",
     ]
+    for item in summary["explained_cells"]:
+        link = f" ({_errata_link(item['errata'])})" if item["errata"] else ""
+        body.append(f"<li>Explained: {html.escape(item['cell'])}{link}</li>")
     for item in summary["unexplained_cells"]:
         body.append(f"<li class='bad'>Not explained: {html.escape(item)}</li>")
     body.append("</ul>")
@@ -710,22 +716,29 @@ def _index_html(tables, figures, study, summary, notes) -> str:
 
 
 # ----------------------------------------------------------------------
+def _cell_text(t, r) -> str:
+    q = r.get("quantity", r.get("group"))
+    mode = f"mode {r['mode']} " if "mode" in r else ""
+    printed = r.get("printed", r.get("printed_nominal"))
+    ours = r.get("ours", r.get("ours_nominal"))
+    diff = (f" ({_rel_fmt(r['rel_diff'])})" if r.get("rel_diff") is not None else
+            f" (diff {r['diff']:+.3f})" if r.get("diff") is not None else "")
+    return f"Table {t.number}: {mode}{q}: printed {printed}, ours {_fmt(ours)}{diff}"
+
+
 def _count(tables):
-    compared = exp = 0
-    unexplained = []
+    compared = 0
+    explained, unexplained = [], []
     for t in tables:
         for r in t.rows:
             printed = r.get("printed", r.get("printed_nominal"))
             if isinstance(printed, (int, float)) and not isinstance(printed, bool):
                 compared += 1
             if r.get("flag") == "explained":
-                exp += 1
+                explained.append((_cell_text(t, r), r.get("errata")))
             elif r.get("flag") == "notable":
-                q = r.get("quantity", r.get("group"))
-                mode = f"mode {r['mode']} " if "mode" in r else ""
-                unexplained.append(f"Table {t.number}: {mode}{q}: printed {r.get('printed')}, "
-                                   f"ours {_fmt(r.get('ours'))}")
-    return compared, exp, unexplained
+                unexplained.append(_cell_text(t, r))
+    return compared, explained, unexplained
 
 
 def _json_default(o):
@@ -854,13 +867,14 @@ def reproduce(out_dir, *, fast: bool = False, measured=None,
                            ["f_hz", "psd_normalized"], np.column_stack([m["f_hz"],
                                                                         m["psd_normalized"]]))
         to_netcdf(study.dataset, tmp / "data" / "sensitivity.nc")
-        compared, exp, unexplained = _count(tables)
+        compared, explained, unexplained = _count(tables)
         from . import __version__
 
         summary = {"generated": f"guideride {__version__}, "
                                 f"{'fast' if fast else 'full'} mode, {s.n_freq} frequencies "
                                 f"{s.f_min:g}-{s.f_max:g} Hz; vehicle {p.name}",
-                   "compared": compared, "notable_explained": exp,
+                   "compared": compared, "notable_explained": len(explained),
+                   "explained_cells": [{"cell": c, "errata": e} for c, e in explained],
                    "notable_unexplained": len(unexplained), "unexplained_cells": unexplained}
         notes = [report_values()["errata"]["figures-2-4"],
                  report_values()["errata"]["measured"] + " Figures 11-12 show the "

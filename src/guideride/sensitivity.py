@@ -497,8 +497,9 @@ class SensitivityResult:
             else:
                 missing = sorted(dominant - set(top3))
                 extra = [g for g in top3 if g not in dominant]
+                verb = "outranks" if len(extra) == 1 else "outrank"
                 text = (f"disagrees: the top three are {', '.join(top3)}; "
-                        f"{', '.join(extra)} outranks {', '.join(missing)}")
+                        f"{', '.join(extra)} {verb} {', '.join(missing)}")
             text += "; B_w has the least effect" if bw_last else (
                 f"; the least effect is {ranking[-1]}, not B_w")
             out[metric] = {"ranking": ranking, "effects": effects,
