@@ -31,7 +31,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-_BLOCK = 256
+_BLOCK = 512
 
 
 @njit(cache=True, error_model="numpy")
@@ -61,53 +61,58 @@ def modal_frf(w, p, q, alpha, beta, lam1, r1, d, out):  # pragma: no cover - com
     nch = d.shape[1]
     nf = w.shape[0]
     B = _BLOCK
-    acc_re = np.empty((nch, B))
-    acc_im = np.empty((nch, B))
+    acc_re = np.empty(nch * B)
+    acc_im = np.empty(nch * B)
     dr = np.empty(B)
     di = np.empty(B)
-    wb = np.empty(B)
+    dwr = np.empty(B)
+    dwi = np.empty(B)
     for b in range(nb):
         for i0 in range(0, nf, B):
             m = min(B, nf - i0)
-            for i in range(m):
-                wb[i] = w[i0 + i]
             for c in range(nch):
                 dc = d[b, c]
+                o = c * B
                 for i in range(m):
-                    acc_re[c, i] = dc
-                    acc_im[c, i] = 0.0
+                    acc_re[o + i] = dc
+                    acc_im[o + i] = 0.0
             for s in range(n2):
                 ps = p[b, s]
                 qs = q[b, s]
                 for i in range(m):
-                    wi = wb[i]
+                    wi = w[i0 + i]
                     x = ps - wi * wi
                     y = qs * wi
                     inv = 1.0 / (x * x + y * y)
-                    dr[i] = x * inv
-                    di[i] = -y * inv
+                    xr = x * inv
+                    xi = -y * inv
+                    dr[i] = xr
+                    di[i] = xi
+                    dwr[i] = wi * xr
+                    dwi[i] = wi * xi
                 for c in range(nch):
                     a = alpha[b, s, c]
                     bt = beta[b, s, c]
+                    o = c * B
                     for i in range(m):
-                        bw = bt * wb[i]
-                        acc_re[c, i] += a * dr[i] - bw * di[i]
-                        acc_im[c, i] += a * di[i] + bw * dr[i]
+                        acc_re[o + i] += a * dr[i] - bt * dwi[i]
+                        acc_im[o + i] += a * di[i] + bt * dwr[i]
             for s in range(n1):
                 lm = lam1[b, s]
                 for i in range(m):
-                    wi = wb[i]
+                    wi = w[i0 + i]
                     inv = 1.0 / (lm * lm + wi * wi)
                     dr[i] = -lm * inv
                     di[i] = -wi * inv
                 for c in range(nch):
                     a = r1[b, s, c]
+                    o = c * B
                     for i in range(m):
-                        acc_re[c, i] += a * dr[i]
-                        acc_im[c, i] += a * di[i]
+                        acc_re[o + i] += a * dr[i]
+                        acc_im[o + i] += a * di[i]
             for i in range(m):
                 for c in range(nch):
-                    out[b, i0 + i, c] = complex(acc_re[c, i], acc_im[c, i])
+                    out[b, i0 + i, c] = complex(acc_re[c * B + i], acc_im[c * B + i])
 
 
 @njit(cache=True, error_model="numpy")
