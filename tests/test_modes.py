@@ -235,3 +235,26 @@ def test_plot(m6):
     import matplotlib.pyplot as plt
 
     plt.close(ax.figure)
+
+
+def test_a_coalesced_pair_is_reported_as_its_real_plane():
+    """A non-symmetric K can make two undamped modes coalesce into a complex w^2
+    (this valid, odd vehicle does): both are listed, flagged as a near pair, their
+    shapes spanning the pair's real invariant plane of D."""
+    p = gr.VehicleParameters(
+        M=6567.26, I=2870.87, m_f=12.332, m_r=231.33, I_w=2.2411, d1=2.7432, d2=11.758,
+        r1=0.1452, r2=0.04645, n_f=0.35, n_r=2.9375, k1=7143.56, k2=0.0, k3=457005.06,
+        k4=52538.05, c=56753.13, c_t=25894.2, b_w=135.3, V=2.801, ell=0.0)
+    lin = gr.linearize(p)
+    res = gr.modes(lin)
+    pair = [m for m in res.undamped if m.w2.imag != 0]
+    assert len(pair) == 2 and pair[0].w2 == pytest.approx(pair[1].w2.conjugate())
+    assert all(m.kind == "oscillatory" for m in pair)
+    assert (pair[0].mode, pair[1].mode) in res.near_pairs()
+    assert "complex w^2" in res.table()
+    X = np.array([[m.shape[n] for n in NAMES6] for m in pair]).T / lin.normalization()[:, None]
+    DX = np.linalg.solve(lin.M, lin.K) @ X
+    coef, *_ = np.linalg.lstsq(X, DX, rcond=None)
+    assert np.abs(X @ coef - DX).max() <= 1e-8 * np.abs(DX).max()
+    assert np.linalg.matrix_rank(X, tol=1e-6 * np.abs(X).max()) == 2
+    check_schema(res.to_dict(), 6)

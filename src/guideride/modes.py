@@ -48,8 +48,9 @@ class UndampedMode:
     w2 : complex
         The eigenvalue w^2 of D = M^-1 K [1/s^2]. Complex only where the
         non-symmetric K makes two undamped modes coalesce (flutter of the
-        undamped system); such a mode is listed as ``"oscillatory"`` at
-        ``Re sqrt(w^2)``, its shape the real part of the aligned eigenvector.
+        undamped system); such a pair is listed as two ``"oscillatory"``
+        modes at ``Re sqrt(w^2)``, their shapes the real and the imaginary
+        part of the aligned eigenvector (together: the pair's real plane).
     """
 
     mode: int
@@ -279,10 +280,13 @@ def modes(model: LinearModel) -> Modes:
     ev, vec = np.linalg.eig(D)
     entries = []
     for lam, v in zip(ev, vec.T, strict=True):
-        # the eigenvector of a real eigenvalue of the real D is real up to a phase
-        vn = S * v
-        vn = (vn * np.exp(-1j * np.angle(vn[np.argmax(np.abs(vn))]))).real
+        # the eigenvector of a real eigenvalue of the real D is real up to a phase;
+        # of a complex pair, the real and imaginary parts (after the same phase
+        # alignment) span its real invariant plane: one shape each
         lam = complex(lam)
+        vc = S * v
+        vc = vc * np.exp(-1j * np.angle(vc[np.argmax(np.abs(vc))]))
+        vn = vc.imag if lam.imag < 0 else vc.real
         if lam.imag == 0.0 and lam.real <= 0.0:
             entries.append(("real", 0.0, float(np.sqrt(-lam.real)), normalize_shape(vn), lam))
         else:  # w^2 > 0, or a complex w^2 (coalesced pair): oscillates at Re sqrt(w^2)
