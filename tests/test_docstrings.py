@@ -1,13 +1,15 @@
 """Every parameter of the public API has a docstring entry (as python-control's
 ``control/tests/docstrings_test.py`` does).
 
-The public API is ``guideride.__all__``: its functions, the constructors of its
+The public API is ``guideride.__all__`` and the public names of the foundation
+modules (:data:`MODULES`): their functions, the constructors of its
 classes (documented in the class docstring's Parameters or Attributes section,
 numpydoc) and their public methods. A parameter is documented when its name
 heads an entry of the Parameters section (``name : type`` or ``a, b : type``;
 ``*args`` / ``**kwargs`` may be written with or without their stars).
 """
 
+import importlib
 import inspect
 import re
 
@@ -50,11 +52,35 @@ def documented_names(doc: str | None, sections=SECTIONS) -> set[str]:
     return names
 
 
+#: Modules whose public names (``__all__``, else the names they define) are checked,
+#: beyond ``guideride.__all__``.
+MODULES = ("guideride.parameters", "guideride.units", "guideride.model", "guideride.modes",
+           "guideride.nondim", "guideride.errors")
+
+
+def _public_objects():
+    seen, out = set(), []
+    for name in gr.__all__:
+        out.append((name, getattr(gr, name)))
+    for modname in MODULES:
+        mod = importlib.import_module(modname)
+        names = getattr(mod, "__all__", None) or [
+            n for n, o in vars(mod).items()
+            if not n.startswith("_") and getattr(o, "__module__", None) == modname]
+        short = modname.split(".")[-1]
+        out += [(f"{short}.{n}", getattr(mod, n)) for n in names]
+    result = []
+    for label, obj in out:
+        if id(obj) not in seen and (inspect.isfunction(obj) or inspect.isclass(obj)):
+            seen.add(id(obj))
+            result.append((label, obj))
+    return result
+
+
 def _public_callables():
     """(label, callable, docstring that must document its parameters)."""
     out = []
-    for name in gr.__all__:
-        obj = getattr(gr, name)
+    for name, obj in _public_objects():
         if inspect.isfunction(obj):
             out.append((name, obj, obj.__doc__))
         elif inspect.isclass(obj):

@@ -114,7 +114,13 @@ class ElementTable:
 
 
 def element_table(p: VehicleParameters) -> ElementTable:
-    """The element table of eqs. (1)-(6) for a parameter set (see module doc)."""
+    """The element table of eqs. (1)-(6) for a parameter set (see module doc).
+
+    Parameters
+    ----------
+    p : VehicleParameters
+        The vehicle.
+    """
     E = len(ELEMENT_NAMES)
     a_z = np.zeros((E, 6))
     a_v = np.zeros((E, 6))
@@ -162,12 +168,23 @@ def element_table(p: VehicleParameters) -> ElementTable:
 
 
 def mass_matrix_6(p: VehicleParameters) -> np.ndarray:
-    """M6 = diag(m_f, m_r, I_w, I_w, M, I) (Appendix B.1) [kg, kg m^2]."""
+    """M6 = diag(m_f, m_r, I_w, I_w, M, I) (Appendix B.1) [kg, kg m^2].
+
+    Parameters
+    ----------
+    p : VehicleParameters
+        The vehicle.
+    """
     return np.diag([p.m_f, p.m_r, p.I_w, p.I_w, p.M, p.I])
 
 
 def constraint_matrices(p: VehicleParameters) -> tuple[np.ndarray, np.ndarray]:
     """The rigid-link reduction (eqs. 28-29, Appendix C.1).
+
+    Parameters
+    ----------
+    p : VehicleParameters
+        The vehicle.
 
     Returns
     -------

@@ -196,7 +196,17 @@ def from_nondimensional(groups: NondimensionalGroups | dict, *, m_f: float, k1: 
 
 @dataclass(frozen=True)
 class NondimensionalMatrices:
-    """M_bar, C_bar, K_bar, G_bar of eq. (25) (6-DOF) or eq. (32) (4-DOF) [-]."""
+    """M_bar, C_bar, K_bar, G_bar of eq. (25) (6-DOF) or eq. (32) (4-DOF) [-].
+
+    Parameters
+    ----------
+    M, C, K : ndarray, shape (n, n)
+        Non-dimensional mass, damping and stiffness matrices [-].
+    G : ndarray, shape (n, 4)
+        Non-dimensional input matrix [-].
+    dof : int
+        6 or 4.
+    """
 
     M: np.ndarray
     C: np.ndarray

@@ -483,6 +483,17 @@ def resolve(params: VehicleParameters | None = None, *, preset_name: str | None 
 
     Precedence: ``params`` object, else ``params_file``, else ``preset_name``
     (default ``"airtrans"``); then ``overrides`` (e.g. ``V="30 ft/s"``).
+
+    Parameters
+    ----------
+    params : VehicleParameters, optional
+        A parameter set to start from.
+    preset_name : str, optional
+        A key of :data:`PRESETS`.
+    params_file : str or os.PathLike, optional
+        A TOML parameter file.
+    **overrides
+        Vehicle keys with SI numbers or unit strings; ``None`` values are ignored.
     """
     if params is None:
         if params_file is not None:

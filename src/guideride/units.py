@@ -213,7 +213,15 @@ def _convert(name, value, q, dim: Dimension, dimension: str) -> float:
 def format_si(value: float, dimension: str) -> str | float:
     """Format an SI float for a parameter file: ``"1234.5 N/m"`` (a bare
     float for dimensionless numbers). ``repr`` keeps every digit so that the
-    file reads back to the identical float."""
+    file reads back to the identical float.
+
+    Parameters
+    ----------
+    value : float
+        The value in SI.
+    dimension : str
+        A key of :data:`DIMENSIONS`.
+    """
     dim = DIMENSIONS[dimension]
     if dim.si == "":
         return float(value)
