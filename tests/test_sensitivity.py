@@ -217,3 +217,22 @@ def test_cli_bad_vary():
     from guideride.cli import main
 
     assert main(["sensitivity", "--vary", "r"]) == 2
+
+
+def test_g_analysis_is_the_sidewall_response():
+    from guideride.frequency import sidewall_response
+
+    ds = sweep({"n": [0.3]}, analysis="G", f_hz=F)
+    assert ds["G_abs"].dims == ("case", "frequency_hz")
+    m = gr.linearize(gr.airtrans().replace(n_f=0.3, n_r=0.3), dof=6, ell=0.0)
+    ref = np.abs(sidewall_response(m, F).G[:, 0])
+    np.testing.assert_allclose(ds["G_abs"].values[1], ref, rtol=1e-10)
+
+
+def test_rms_wd_analysis_grid():
+    ds = sweep({"V": ["20 ft/s", "30 ft/s"], "C_t": [6.0, 12.0]}, design="grid",
+               analysis="rms_wd", f_hz=F)
+    assert ds["rms_wd_m_s2"].dims == ("V", "C_t")
+    assert np.all(ds["rms_wd_m_s2"].values > 0)
+    assert np.all(ds["rms_wd_m_s2"].values <= ds["rms_m_s2"].values * 1.0001)
+    assert ds["V"].values[0] == pytest.approx(20 * 0.3048)
