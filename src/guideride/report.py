@@ -585,8 +585,8 @@ def _fmt(v):
     if isinstance(v, float):
         if not math.isfinite(v):
             return ""
-        if v != 0 and (abs(v) >= 1e5 or abs(v) < 1e-3):
-            return f"{v:.4g}"
+        if abs(v) < 1e-9:  # round-off zeros (e.g. antisymmetric shape entries)
+            return "0"
         return f"{v:.4g}"
     return html.escape(str(v))
 
