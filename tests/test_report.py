@@ -236,3 +236,25 @@ def test_sigint_leaves_no_partial_report_and_rerun_completes(tmp_path):
     assert r.returncode == 0, r.stderr
     assert (out / "index.html").is_file()
     assert "index.html" in r.stdout
+
+
+def test_swap_interrupted_between_renames_restores_previous(tmp_path, monkeypatch):
+    out = tmp_path / "rep"
+    out.mkdir()
+    (out / "index.html").write_text("previous")
+    new = tmp_path / ".rep.building-x"
+    new.mkdir()
+    (new / "index.html").write_text("new")
+    real = os.replace
+    calls = []
+
+    def flaky(a, b):
+        calls.append((a, b))
+        if len(calls) == 2:  # the rename of the finished build into place
+            raise KeyboardInterrupt
+        return real(a, b)
+
+    monkeypatch.setattr(report.os, "replace", flaky)
+    with pytest.raises(KeyboardInterrupt):
+        report._swap_into_place(new, out)
+    assert (out / "index.html").read_text() == "previous"

@@ -296,7 +296,8 @@ def table5(p: VehicleParameters) -> Table:
     ]
     return Table(5, rv["title"], ["mode", "quantity", "printed", "printed_errata", "ours",
                                   "rel_diff", "diff"], rows, notes=notes,
-                 errata=["shape-typos", "u6", "table2"])
+                 errata=["shape-typos", "u6", "table2", "appendix-b", "eq6", "slip-sign",
+                         "slip-psi"])
 
 
 def table6(p: VehicleParameters) -> Table:
@@ -319,7 +320,7 @@ def table6(p: VehicleParameters) -> Table:
     return Table(6, rv["title"], ["mode", "quantity", "printed", "ours", "rel_diff"], rows,
                  notes=[f"Printed values: {rv['status']}; the printed column is read from "
                         "the package data and can be filled in later."],
-                 errata=[rv["errata"]])
+                 errata=[rv["errata"], "appendix-c"])
 
 
 def table7(p: VehicleParameters) -> Table:
@@ -338,7 +339,8 @@ def table7(p: VehicleParameters) -> Table:
     return Table(7, rv["title"], ["dof", "mode", "quantity", "printed", "ours", "rel_diff"],
                  rows, notes=[f"Printed values: {rv['status']}; the printed column is read "
                               "from the package data and can be filled in later.",
-                              f"f* = w*/(2 pi) = {fs:.3f} Hz (printed 2.77 Hz)."])
+                              f"f* = w*/(2 pi) = {fs:.3f} Hz (printed 2.77 Hz)."],
+                 errata=["appendix-b", "appendix-c", "slip-sign"])
 
 
 def table8(study) -> Table:
@@ -924,7 +926,12 @@ def _swap_into_place(tmp: Path, out_dir: Path) -> None:
         old = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.old-", dir=out_dir.parent))
         os.rmdir(old)
         os.replace(out_dir, old)
-    os.replace(tmp, out_dir)
+    try:
+        os.replace(tmp, out_dir)
+    except BaseException:  # interrupted between the renames: put the old one back
+        if old is not None and not out_dir.exists():
+            os.replace(old, out_dir)
+        raise
     if old is not None:
         shutil.rmtree(old, ignore_errors=True)
 
