@@ -540,18 +540,20 @@ def _sensitivity_figure(group, study, s):
     cols, data = ["f_hz"], [f]
     order = [0] + [i for i in range(len(par)) if par[i] == group]
     for i in order:
+        sym = "n" if group == "n" else f"{group}-bar"
         if i == 0:
-            lab = f"nominal {group} = {study.nominal_groups[group]:.4g}"
+            lab = f"nominal {sym} = {study.nominal_groups[group]:.4g}"
             name = "nominal"
         else:
-            lab = f"{lev[i]} {group} = {val[i]:.4g}"
+            lab = f"{lev[i]} {sym} = {val[i]:.4g}"
             name = lev[i]
         ax.plot(f, pn[i], "-" if i == 0 else "--", label=lab)
         cols.append(f"psd_normalized_{name}")
         data.append(pn[i])
     ax.axvspan(*VALID_BAND, color="0.9", zorder=0, label="metric band 0.5-8 Hz")
     _loglog_axes(ax, "frequency f [Hz]", "P_y/(A V) [s$^{-2}$]",
-                 f"Figure {number}. Normalised spectrum at vehicle centre, varying {group}")
+                 f"Figure {number}. Normalised spectrum at vehicle centre, varying "
+                 f"{'n' if group == 'n' else group + '-bar'}")
     e = study.metrics[group]["effect"]
     notes = [f"Effect over 0.5-8 Hz: RMS deviation factor {e['rms_ratio']:.3f} (fixed A), "
              f"{e['rms_ratio_normalized']:.3f} (normalised); mean |change| of the log "
