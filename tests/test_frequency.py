@@ -91,6 +91,15 @@ def test_state_space_rows_match_model_output(m6):
     np.testing.assert_allclose(bt.Ds[0, 0], d, atol=1e-12)
 
 
+@pytest.mark.parametrize("dof", [6, 4])
+@pytest.mark.parametrize("ell", [0.0, -1.7, 2.3])
+def test_fast_displacement_row_equals_model_output(air, dof, ell):
+    m = gr.linearize(air.replace(n_r=0.5, r2=0.3), dof, ell=ell)
+    c, d = m.output("displacement")
+    np.testing.assert_array_equal(fr._displacement_row(m), c[:m.n])
+    assert not np.any(c[m.n:]) and not np.any(d)
+
+
 def test_python_control_agrees(m6):
     control = pytest.importorskip("control")
     f = np.geomspace(0.01, 100, 400)

@@ -21,9 +21,12 @@ polynomial transfer functions. Two exact evaluations are used:
 
 ``method="auto"`` uses the modal form when it is trustworthy: the eigenvector
 condition number is below :data:`MAX_EIGVEC_COND` and, at a set of check
-frequencies (each pole's damped frequency and 0.01, 0.1, 1, 10, 100 Hz), it
-agrees with the second-order solve to :data:`CHECK_RTOL` relative to the
-channel's largest value. Otherwise that vehicle falls back to the solve.
+frequencies (0, 0.01, 0.1, 1, 10, 100 Hz and each pole pair's half-power point
+above its damped frequency), it agrees with the second-order solve to
+:data:`CHECK_RTOL` relative to the channel's largest value there. Otherwise
+that vehicle falls back to the solve (typically a vehicle with a nearly
+undamped pole, where the modal form's pole error, about eps |lambda| times the
+eigenvector condition number, is no longer small against |Re lambda|).
 Modes 3/4 and 5/6 of AIRTRANS lie within 3 % and 0.3 %; the eigenvector
 condition number is about 1e3 and the modal form agrees with the solve to
 about 1e-13.
@@ -54,7 +57,7 @@ import numpy as np
 
 from ._kernels.frf import modal_frf, second_order_frf
 from .errors import ModelError, ParameterError, UnitError
-from .model import ELEMENT_NAMES, INPUT_NAMES, LinearModel, NonlinearModel
+from .model import ELEMENT_NAMES, INPUT_NAMES, STATE_NAMES_6, LinearModel, NonlinearModel
 
 __all__ = [
     "FrequencyResponse", "SidewallResponse", "Peak", "frequency_response",
@@ -181,16 +184,27 @@ def _as_models(model) -> tuple[list[LinearModel], tuple[int, ...]]:
     return models, tuple(shape)
 
 
+_XM, _PSI = STATE_NAMES_6.index("x_m"), STATE_NAMES_6.index("psi")
+
+
+def _displacement_row(m: LinearModel) -> np.ndarray:
+    """Row p of the body's lateral displacement at ``ell``, ``x_m + ell psi``
+    (eq. 15), on the model's coordinates: ``(e_xm + ell e_psi) T``. Equal to
+    ``m.output("displacement")`` (tested), without its per-call cost."""
+    return m.T[_XM] + m.ell * m.T[_PSI]
+
+
 def _output_rows(m: LinearModel, name: str):
     """Second-order output rows (p_z, p_v, p_a, p_u) of one output."""
     if name not in OUTPUT_UNITS:
         raise ParameterError("output", f"unknown output {name!r}; allowed: "
                              f"{', '.join(OUTPUT_UNITS)}")
     n = m.n
-    if name == "acceleration":
-        # y = p_a z'' with p_a the displacement row at ell (eq. 15, 39)
-        c, d = m.output("displacement")
-        return np.zeros(n), np.zeros(n), c[:n].copy(), np.zeros(4)
+    if name in ("acceleration", "displacement"):
+        row = _displacement_row(m)
+        if name == "acceleration":  # y = p_a z'' (eqs. 15, 39)
+            return np.zeros(n), np.zeros(n), row, np.zeros(4)
+        return row, np.zeros(n), np.zeros(n), np.zeros(4)
     c, d = m.output(name)
     return c[:n].copy(), c[n:].copy(), np.zeros(n), np.asarray(d, dtype=float).copy()
 
@@ -306,29 +320,40 @@ def _modal_coefficients(bt: _Batch) -> dict:
         p=np.ascontiguousarray(p), q=np.ascontiguousarray(q),
         alpha=np.ascontiguousarray(alpha), beta=np.ascontiguousarray(beta),
         lam1=np.ascontiguousarray(lam1), r1=np.ascontiguousarray(r1),
+        n2=np.where(finite, n2, 0).astype(np.int64), n1=np.where(finite, n1, 0).astype(np.int64),
         d=np.ascontiguousarray(bt.Ds.reshape(nb, nch)))
     return bt.modal
 
 
+def _wgrid(w: np.ndarray, nb: int) -> np.ndarray:
+    w = np.asarray(w, dtype=float)
+    w = w[None, :] if w.ndim == 1 else w
+    if w.shape[0] not in (1, nb):
+        raise ModelError(f"internal: frequency grid rows {w.shape[0]} for {nb} systems")
+    return np.ascontiguousarray(w)
+
+
 def _run_modal(bt: _Batch, w: np.ndarray, sel=None) -> np.ndarray:
+    """Modal kernel; ``w`` is one grid (nf,) or one per selected system (nb, nf)."""
     mc = _modal_coefficients(bt)
     s = slice(None) if sel is None else sel
     nch = len(bt.outputs) * 4
     p = np.ascontiguousarray(mc["p"][s])
-    out = np.empty((p.shape[0], w.size, nch), dtype=complex)
-    modal_frf(np.ascontiguousarray(w, dtype=float), p, np.ascontiguousarray(mc["q"][s]),
-              np.ascontiguousarray(mc["alpha"][s]), np.ascontiguousarray(mc["beta"][s]),
-              np.ascontiguousarray(mc["lam1"][s]), np.ascontiguousarray(mc["r1"][s]),
-              np.ascontiguousarray(mc["d"][s]), out)
-    return out.reshape(p.shape[0], w.size, len(bt.outputs), 4)
+    w = _wgrid(w, p.shape[0])
+    out = np.empty((p.shape[0], w.shape[1], nch), dtype=complex)
+    modal_frf(w, p, *(np.ascontiguousarray(mc[k][s]) for k in
+                      ("q", "alpha", "beta", "lam1", "r1", "d", "n2", "n1")), out)
+    return out.reshape(p.shape[0], w.shape[1], len(bt.outputs), 4)
 
 
 def _run_direct(bt: _Batch, w: np.ndarray, sel=None) -> np.ndarray:
+    """Second-order solve; ``w`` as in :func:`_run_modal`."""
     s = slice(None) if sel is None else sel
     arrs = [np.ascontiguousarray(a[s]) for a in (bt.M, bt.C, bt.K, bt.G, bt.Pz, bt.Pv, bt.Pa,
                                                  bt.Pu)]
-    out = np.empty((arrs[0].shape[0], w.size, len(bt.outputs), 4), dtype=complex)
-    second_order_frf(np.ascontiguousarray(w, dtype=float), *arrs, out)
+    w = _wgrid(w, arrs[0].shape[0])
+    out = np.empty((arrs[0].shape[0], w.shape[1], len(bt.outputs), 4), dtype=complex)
+    second_order_frf(w, *arrs, out)
     return out
 
 
@@ -348,14 +373,16 @@ def _rel_error(H: np.ndarray, Href: np.ndarray) -> np.ndarray:
 
 
 def _check_frequencies(bt: _Batch) -> np.ndarray:
+    """Per-vehicle check grid (nb, k) [rad/s]: 0, 0.01, 0.1, 1, 10, 100 Hz and,
+    for each pole pair, the upper half-power point ``w_d + |Re lambda|`` (near
+    the resonance peak, but not on the pole itself, where both methods lose
+    digits to the near-singular solve), padded with 1 Hz."""
     mc = _modal_coefficients(bt)
-    wd = np.abs(mc["lam"].imag)
     base = 2 * np.pi * np.array([0.0, 0.01, 0.1, 1.0, 10.0, 100.0])
-    # one common set for the batch: all damped frequencies (rounded, unique)
-    wk = np.unique(np.round(wd[np.isfinite(wd) & (wd > 0)], 9))
-    if wk.size > 64:  # large heterogeneous batches: a log-spaced cover of the range
-        wk = np.geomspace(wk.min(), wk.max(), 64)
-    return np.concatenate([base, wk])
+    # section s^2 + q s + p: Re lambda = -q/2, w_d = sqrt(p - q^2/4)
+    wd = np.sqrt(np.maximum(mc["p"] - mc["q"] ** 2 / 4, 0.0)) + np.abs(mc["q"]) / 2
+    wd = np.where(np.isfinite(wd) & (wd > 0), wd, 2 * np.pi)
+    return np.concatenate([np.broadcast_to(base, (bt.nb, base.size)), wd], axis=1)
 
 
 def _evaluate(bt: _Batch, w: np.ndarray, method: str):
@@ -371,15 +398,15 @@ def _evaluate(bt: _Batch, w: np.ndarray, method: str):
     wc = _check_frequencies(bt)
     err = _rel_error(_run_modal(bt, wc), _run_direct(bt, wc))
     use_modal = (mc["cond"] <= MAX_EIGVEC_COND) & (err <= CHECK_RTOL)
-    H = np.empty((nb, w.size, len(bt.outputs), 4), dtype=complex)
-    idx_m = np.flatnonzero(use_modal)
     idx_d = np.flatnonzero(~use_modal)
-    if idx_m.size == nb:
+    if idx_d.size == nb:
+        H = _run_direct(bt, w)
+    else:
+        # every vehicle through the modal kernel (no large copies), then the
+        # few that failed the check overwritten by the direct solve
         H = _run_modal(bt, w)
-    elif idx_m.size:
-        H[idx_m] = _run_modal(bt, w, idx_m)
-    if idx_d.size:
-        H[idx_d] = _run_direct(bt, w, idx_d)
+        if idx_d.size:
+            H[idx_d] = _run_direct(bt, w, idx_d)
     methods = np.where(use_modal, "modal", "direct").astype(object)
     return H, methods, dict(eigvec_cond=mc["cond"], check_error=err)
 

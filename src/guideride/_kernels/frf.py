@@ -35,13 +35,14 @@ _BLOCK = 512
 
 
 @njit(cache=True, error_model="numpy")
-def modal_frf(w, p, q, alpha, beta, lam1, r1, d, out):  # pragma: no cover - compiled
+def modal_frf(w, p, q, alpha, beta, lam1, r1, d, n2b, n1b, out):  # pragma: no cover
     """Pole-residue frequency response as second-order sections.
 
     Parameters
     ----------
-    w : float64[nf]
-        Angular frequencies [rad/s] (any real values).
+    w : float64[nw, nf]
+        Angular frequencies [rad/s] (any real values); ``nw`` is 1 (one grid
+        for the whole batch) or ``nb`` (a grid per system).
     p, q : float64[nb, n2]
         Denominator ``s^2 + q s + p`` of each pole-pair section.
     alpha, beta : float64[nb, n2, nch]
@@ -52,14 +53,15 @@ def modal_frf(w, p, q, alpha, beta, lam1, r1, d, out):  # pragma: no cover - com
         Their residues.
     d : float64[nb, nch]
         Feed-through.
+    n2b, n1b : int64[nb]
+        Number of pole-pair and real-pole sections of each system (the
+        arrays above are padded to the largest).
     out : complex128[nb, nf, nch]
         Written in place.
     """
     nb = p.shape[0]
-    n2 = p.shape[1]
-    n1 = lam1.shape[1]
     nch = d.shape[1]
-    nf = w.shape[0]
+    nf = w.shape[1]
     B = _BLOCK
     acc_re = np.empty(nch * B)
     acc_im = np.empty(nch * B)
@@ -68,6 +70,7 @@ def modal_frf(w, p, q, alpha, beta, lam1, r1, d, out):  # pragma: no cover - com
     dwr = np.empty(B)
     dwi = np.empty(B)
     for b in range(nb):
+        bw = b if w.shape[0] > 1 else 0
         for i0 in range(0, nf, B):
             m = min(B, nf - i0)
             for c in range(nch):
@@ -76,11 +79,11 @@ def modal_frf(w, p, q, alpha, beta, lam1, r1, d, out):  # pragma: no cover - com
                 for i in range(m):
                     acc_re[o + i] = dc
                     acc_im[o + i] = 0.0
-            for s in range(n2):
+            for s in range(n2b[b]):
                 ps = p[b, s]
                 qs = q[b, s]
                 for i in range(m):
-                    wi = w[i0 + i]
+                    wi = w[bw, i0 + i]
                     x = ps - wi * wi
                     y = qs * wi
                     inv = 1.0 / (x * x + y * y)
@@ -97,10 +100,10 @@ def modal_frf(w, p, q, alpha, beta, lam1, r1, d, out):  # pragma: no cover - com
                     for i in range(m):
                         acc_re[o + i] += a * dr[i] - bt * dwi[i]
                         acc_im[o + i] += a * di[i] + bt * dwr[i]
-            for s in range(n1):
+            for s in range(n1b[b]):
                 lm = lam1[b, s]
                 for i in range(m):
-                    wi = w[i0 + i]
+                    wi = w[bw, i0 + i]
                     inv = 1.0 / (lm * lm + wi * wi)
                     dr[i] = -lm * inv
                     di[i] = -wi * inv
@@ -121,8 +124,9 @@ def second_order_frf(w, M, C, K, G, Pz, Pv, Pa, Pu, out):  # pragma: no cover - 
 
     Parameters
     ----------
-    w : float64[nf]
-        Angular frequencies [rad/s].
+    w : float64[nw, nf]
+        Angular frequencies [rad/s]; ``nw`` is 1 or ``nb`` (as in
+        :func:`modal_frf`).
     M, C, K : float64[nb, n, n]
     G : float64[nb, n, nin]
     Pz, Pv, Pa : float64[nb, nout, n]
@@ -136,11 +140,12 @@ def second_order_frf(w, M, C, K, G, Pz, Pv, Pa, Pu, out):  # pragma: no cover - 
     n = M.shape[1]
     nin = G.shape[2]
     nout = Pz.shape[1]
-    nf = w.shape[0]
+    nf = w.shape[1]
     Z = np.empty((n, n + nin), dtype=np.complex128)
     for b in range(nb):
+        bw = b if w.shape[0] > 1 else 0
         for i in range(nf):
-            wi = w[i]
+            wi = w[bw, i]
             w2 = wi * wi
             for r in range(n):
                 for c in range(n):
