@@ -370,12 +370,14 @@ class TimeHistory:
             for j, w in enumerate(_WHEELS):
                 ds[f"contact_{w}"] = (("time", *dims_m), self.contact[:, j].astype(np.int8),
                                       {"units": "1", "flag_values": "0 1"})
-        ds.attrs.update({k: (str(v) if not isinstance(v, (int, float)) else v)
+        ds.attrs.update({k: (int(v) if isinstance(v, bool) else v
+                             if isinstance(v, (int, float)) else str(v))
                          for k, v in self.meta.items() if v is not None})
         return ds
 
     def to_netcdf(self, path) -> None:
-        """Write NetCDF (h5netcdf engine) via :meth:`to_xarray`, atomically."""
+        """Write NetCDF via :meth:`to_xarray`, atomically (engine h5netcdf, else
+        netCDF4, else scipy's netCDF3, whichever is installed)."""
         import os
         import tempfile
         from pathlib import Path
@@ -385,7 +387,7 @@ class TimeHistory:
         fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
         os.close(fd)
         try:
-            self.to_xarray().to_netcdf(tmp, engine="h5netcdf")
+            self.to_xarray().to_netcdf(tmp, engine=_netcdf_engine())
             os.replace(tmp, path)
         except BaseException:
             if os.path.exists(tmp):
@@ -409,6 +411,16 @@ class TimeHistory:
         if label or states:
             ax.legend()
         return ax
+
+
+def _netcdf_engine() -> str:
+    import importlib.util
+
+    for mod, engine in (("h5py", "h5netcdf"), ("netCDF4", "netcdf4")):
+        if importlib.util.find_spec(mod) is not None and (
+                engine != "h5netcdf" or importlib.util.find_spec("h5netcdf") is not None):
+            return engine
+    return "scipy"
 
 
 def _split_unit(col: str) -> tuple[str, str]:
@@ -729,44 +741,49 @@ def _run_adaptive(pack, U_of, x0, t_rec, mem, profs, T, rtol, atol, solver, max_
                 return args_at(t, yy)["d"].copy()
 
             t0 = ta
-            crossed = None
             while True:
-                s0 = args_at(t0, y)["s"]
-                events, regions = [], []
+                # Region of each kinked element: which interval between breaks it is
+                # in, taken a moment ahead so that an element sitting on a break
+                # (just crossed, possibly with others at the same instant) is placed
+                # on the side it is moving to.
+                c0 = args_at(t0, y)
+                s0 = c0["s"].copy()
+                yp = y + 1e-7 * c0["d"]
+                sp = _acc(sub, yp.reshape(nx, 1), _u_member(U_of, t0, tb, j))[1][:, 0]
+                events = []
                 for e in kinked:
                     b = brk[e]
-                    r = int(np.sum(s0[e] > b))
-                    if crossed is not None and crossed[0] == e:
-                        r = crossed[1]
+                    near = np.abs(s0[e] - b) <= 1e-9 * (np.abs(b) + 1e-3)
+                    se = sp[e] if np.any(near) else s0[e]
+                    r = int(np.sum(se > b))
                     if r > 0:  # leaving downwards through b[r-1]
                         events.append(_event(args_at, e, b[r - 1], +1.0))
-                        regions.append((e, r - 1))
                     if r < b.size:  # leaving upwards through b[r]
                         events.append(_event(args_at, e, b[r], -1.0))
-                        regions.append((e, r + 1))
                 tev = np.unique(np.r_[t_rec[(t_rec >= t0) & (t_rec <= tb)], tb])
                 sol = solve_ivp(rhs, (t0, tb), y, method=solver, rtol=rtol, atol=atol,
                                 t_eval=tev, events=events or None)
                 if sol.status == -1:
                     raise ModelError(f"solve_ivp failed at t = {sol.t[-1]:.6g} s: "
                                      f"{sol.message}")
-                if sol.t.size:
-                    idx = np.searchsorted(t_rec, sol.t)
+                ts = np.asarray(sol.t, dtype=float)
+                if ts.size:
+                    ys = np.asarray(sol.y, dtype=float).reshape(nx, ts.size)
+                    idx = np.searchsorted(t_rec, ts)
                     ok = (idx < t_rec.size)
-                    ok[ok] = t_rec[idx[ok]] == sol.t[ok]
-                    X[idx[ok], :, j] = sol.y[:, ok].T
+                    ok[ok] = t_rec[idx[ok]] == ts[ok]
+                    X[idx[ok], :, j] = ys[:, ok].T
                 if sol.status == 1:
                     k = next(i for i, te in enumerate(sol.t_events) if len(te))
                     t0 = float(sol.t_events[k][0])
                     y = np.array(sol.y_events[k][0], dtype=float)
-                    crossed = regions[k]
                     nev += 1
                     if nev > max_events:
                         raise ModelError(f"more than max_events = {max_events} break-point "
                                          f"restarts by t = {t0:.6g} s (chattering at a kink?); "
                                          "raise max_events or smooth the law")
                     continue
-                y = sol.y[:, -1].copy()
+                y = np.asarray(sol.y, dtype=float).reshape(nx, -1)[:, -1].copy()
                 break
     return X
 
