@@ -236,3 +236,13 @@ def test_rms_wd_analysis_grid():
     assert np.all(ds["rms_wd_m_s2"].values > 0)
     assert np.all(ds["rms_wd_m_s2"].values <= ds["rms_m_s2"].values * 1.0001)
     assert ds["V"].values[0] == pytest.approx(20 * 0.3048)
+
+
+def test_unstable_case_is_nan_not_an_abort(capsys):
+    """C_t-bar = 40 (4.5 x nominal) makes the airtrans vehicle unstable: that case has
+    no stationary spectrum; the sweep marks it and goes on."""
+    ds = sweep({"C_t": [9.0, 40.0]}, analysis="spectrum", f_hz=F)
+    assert list(ds["stable"].values) == [1.0, 1.0, 0.0]
+    assert np.isnan(ds["rms_m_s2"].values[2]) and np.all(np.isnan(ds["psd"].values[2]))
+    assert np.isfinite(ds["rms_m_s2"].values[1])
+    assert "unstable" in capsys.readouterr().err

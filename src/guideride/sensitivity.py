@@ -229,13 +229,6 @@ class _Progress:
 
 # ----------------------------------------------------------------------
 # the analyses (numbers from the frequency-domain modules)
-def _sidewall_abs(model, f_hz: np.ndarray) -> np.ndarray:
-    from .frequency import sidewall_response
-
-    r = sidewall_response(model, f_hz, ell=model.ell, walls="one")
-    return np.abs(np.asarray(r.H)).reshape(len(f_hz), -1)[:, 0]
-
-
 def _spectrum(model, roughness, f_hz: np.ndarray):
     from .spectra import acceleration_spectrum
 
@@ -255,29 +248,74 @@ def _resolve_roughness(roughness):
                                       f"{roughness!r}")
 
 
-def _analyse(p: VehicleParameters, analysis: str, *, f_hz, roughness, ell, dof, band):
-    model = linearize(p, dof=dof, ell=ell)
-    if analysis == "modes":
-        m = compute_modes(model)
-        return {
-            "f_undamped_hz": np.array([u.frequency_hz for u in m.undamped]),
-            "f_damped_hz": np.array([d.frequency_hz if d.kind == "oscillatory" else math.nan
-                                     for d in m.damped][:dof]),
-            "damping_ratio": np.array([d.damping_ratio if d.kind == "oscillatory"
-                                       else math.nan for d in m.damped][:dof]),
-        }
+#: Vehicles per batched call of the frequency-domain functions.
+BATCH = 256
+
+
+def _modes_entry(model, dof: int) -> dict:
+    m = compute_modes(model)
+    return {
+        "f_undamped_hz": np.array([u.frequency_hz for u in m.undamped]),
+        "f_damped_hz": np.array([d.frequency_hz if d.kind == "oscillatory" else math.nan
+                                 for d in m.damped][:dof]),
+        "damping_ratio": np.array([d.damping_ratio if d.kind == "oscillatory"
+                                   else math.nan for d in m.damped][:dof]),
+    }
+
+
+def _keys(analysis: str) -> tuple[str, ...]:
     if analysis == "G":
-        return {"G_abs": _sidewall_abs(model, f_hz)}
-    s = _spectrum(model, roughness, f_hz)
-    norm = float(np.asarray(s.normalization))
-    out = {"rms_m_s2": float(s.rms(*band)), "rms_normalized": float(s.rms(*band)) /
-           math.sqrt(norm)}
+        return ("G_abs",)
+    keys = ("rms_m_s2", "rms_normalized")
     if analysis in ("spectrum", "rms_wd"):
-        out["rms_wd_m_s2"] = float(s.rms_wd(*band))
+        keys += ("rms_wd_m_s2",)
     if analysis == "spectrum":
-        out["psd"] = np.asarray(s.psd, dtype=float).reshape(len(f_hz))
-        out["psd_normalized"] = np.asarray(s.normalized().psd, dtype=float).reshape(len(f_hz))
+        keys += ("psd", "psd_normalized")
+    return keys
+
+
+def _analyse_batch(models: list, analysis: str, *, f_hz, roughness, dof, band) -> list[dict]:
+    """One entry per model. Frequency-domain analyses run as one batched call of
+    :mod:`guideride.frequency` / :mod:`guideride.spectra` over the stable models;
+    an unstable model (no stationary response) gets NaN and ``stable = 0``."""
+    if analysis == "modes":
+        return [{**_modes_entry(m, dof), "stable": float(m.is_stable())} for m in models]
+    nf = len(f_hz)
+    stable = [m.is_stable() for m in models]
+    good = [m for m, ok in zip(models, stable, strict=True) if ok]
+    res: dict = {}
+    if good:
+        if analysis == "G":
+            res["G_abs"] = _sidewall_abs_batch(good, f_hz)
+        else:
+            s = _spectrum(good, roughness, f_hz)
+            norm = np.asarray(s.normalization, dtype=float).reshape(len(good))
+            rms = np.asarray(s.rms(*band), dtype=float).reshape(len(good))
+            res["rms_m_s2"] = rms
+            res["rms_normalized"] = rms / np.sqrt(norm)
+            if analysis in ("spectrum", "rms_wd"):
+                res["rms_wd_m_s2"] = np.asarray(s.rms_wd(*band), dtype=float).reshape(len(good))
+            if analysis == "spectrum":
+                res["psd"] = np.asarray(s.psd, dtype=float).reshape(len(good), nf)
+                res["psd_normalized"] = np.asarray(s.normalized().psd,
+                                                   dtype=float).reshape(len(good), nf)
+    out, k = [], 0
+    for ok in stable:
+        if ok:
+            out.append({**{key: res[key][k] for key in _keys(analysis)}, "stable": 1.0})
+            k += 1
+        else:
+            out.append({**{key: (np.full(nf, math.nan) if key in ("psd", "psd_normalized",
+                                                                   "G_abs") else math.nan)
+                           for key in _keys(analysis)}, "stable": 0.0})
     return out
+
+
+def _sidewall_abs_batch(models: list, f_hz: np.ndarray) -> np.ndarray:
+    from .frequency import sidewall_response
+
+    r = sidewall_response(models, f_hz, walls="one")
+    return np.abs(np.asarray(r.G)).reshape(len(models), len(f_hz), -1)[..., 0]
 
 
 def _normalized_unit(roughness) -> str:
@@ -289,7 +327,7 @@ def _normalized_unit(roughness) -> str:
 _UNITS = {"psd": "(m/s^2)^2/Hz",
           "G_abs": "1/s^2 (m/s^2 per m)", "rms_m_s2": "m/s^2", "rms_wd_m_s2": "m/s^2",
           "rms_normalized": "(m/s^2)/sqrt(A V)", "f_undamped_hz": "Hz",
-          "f_damped_hz": "Hz", "damping_ratio": "-"}
+          "f_damped_hz": "Hz", "damping_ratio": "-", "stable": "1 stable, 0 unstable"}
 
 
 def sweep(parameters: Mapping[str, Sequence[float]], *, base: VehicleParameters | None = None,
@@ -349,12 +387,17 @@ def sweep(parameters: Mapping[str, Sequence[float]], *, base: VehicleParameters 
     parameters = _si_values(parameters)
     cases = _design(parameters, design)
     prog = _Progress(len(cases), f"sweep[{analysis}]", progress)
-    results = []
-    for i, (_, _, changes) in enumerate(cases, start=1):
-        p = vary(base, changes)
-        results.append(_analyse(p, analysis, f_hz=f, roughness=rough, ell=ell, dof=dof,
-                                band=(fmin, fmax)))
-        prog(i)
+    results: list[dict] = []
+    for start in range(0, len(cases), BATCH):
+        chunk = cases[start:start + BATCH]
+        models = [linearize(vary(base, changes), dof=dof, ell=ell) for _, _, changes in chunk]
+        results += _analyse_batch(models, analysis, f_hz=f, roughness=rough, dof=dof,
+                                  band=(fmin, fmax))
+        prog(len(results))
+    unstable = int(sum(r["stable"] == 0 for r in results))
+    if unstable:
+        print(f"sweep: warning: {unstable} of {len(results)} cases are unstable (no "
+              "stationary response): NaN, stable = 0", file=sys.stderr)
     keys = list(results[0])
     if design == "oat":
         dims: tuple[str, ...] = ("case",)
