@@ -258,3 +258,11 @@ def test_swap_interrupted_between_renames_restores_previous(tmp_path, monkeypatc
     with pytest.raises(KeyboardInterrupt):
         report._swap_into_place(new, out)
     assert (out / "index.html").read_text() == "previous"
+
+
+def test_out_is_a_file(tmp_path):
+    f = tmp_path / "x"
+    f.write_text("not a dir")
+    with pytest.raises(ReproduceError, match="not a directory"):
+        reproduce(f, fast=True, progress=False)
+    assert f.read_text() == "not a dir"

@@ -814,6 +814,8 @@ def reproduce(out_dir, *, fast: bool = False, measured=None,
     """
     t0 = time.monotonic()
     out_dir = Path(out_dir)
+    if out_dir.exists() and not out_dir.is_dir():
+        raise ReproduceError(f"out_dir {str(out_dir)!r} exists and is not a directory")
     s = Settings.make(fast)
     p = airtrans() if params is None else params
 
