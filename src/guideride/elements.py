@@ -137,8 +137,18 @@ class Hinge:
     def __post_init__(self):
         if len(self.breaks) != len(self.dk):
             raise ValueError("Hinge: breaks and dk must have the same length")
-        if any(b2 <= b1 for b1, b2 in zip(self.breaks, self.breaks[1:], strict=False)):
-            raise ValueError(f"Hinge: breaks must increase strictly, got {self.breaks}")
+        if any(b2 < b1 for b1, b2 in zip(self.breaks, self.breaks[1:], strict=False)):
+            raise ValueError(f"Hinge: breaks must increase, got {self.breaks}")
+        if len(set(self.breaks)) < len(self.breaks):  # coinciding breaks: merge them
+            b, d = [], []
+            for bj, dj in zip(self.breaks, self.dk, strict=True):
+                if b and bj == b[-1]:
+                    d[-1] += dj
+                else:
+                    b.append(float(bj))
+                    d.append(float(dj))
+            object.__setattr__(self, "breaks", tuple(b))
+            object.__setattr__(self, "dk", tuple(d))
         if self.amplitude != 0.0 and not self.width > 0:
             raise ValueError(f"Hinge: width must be > 0, got {self.width}")
 
@@ -291,9 +301,10 @@ class GuidewheelLaw(HingeLaw):
         cp = self.contact_closure
         ks, k1, kc = self.stop_stiffness, self.k1, self.contact_stiffness
         # breaks in s = c0 - c for c = c_p + L, c_p, 0 (increasing s)
-        _set_hinge(self, Hinge(
+        d1, d2 = k1 - ks, kc - k1
+        _set_hinge(self, Hinge(  # last slope change cancels the sum exactly: 0 off the wall
             k0=ks, breaks=(c0 - cp - self.stroke, c0 - cp, c0),
-            dk=(k1 - ks, kc - k1, -kc)))
+            dk=(d1, d2, -((ks + d1) + d2))))
 
     @property
     def contact_closure(self) -> float:
