@@ -209,9 +209,10 @@ def spectrum_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file, r
             raise BadInput("--normalized needs a power-law roughness (omega2 / omega2.8 or "
                            "an airtrans preset), not a table")
         shown = norm if normalized else spec
+        nwalls = "one wall" if walls == "one" else f"two walls, coherence {coherence:g}"
         _save_plot(plot_file, lambda ax: shown.plot(ax=ax, label=r.name,
                                                     title=f"{p.name}, {dof}-DOF, "
-                                                          f"ell = {p.ell:.3g} m, {walls} wall(s)"))
+                                                          f"ell = {p.ell:.3g} m, {nwalls}"))
     if csv_file:
         cols = ["frequency_hz", "psd_m2_s4_per_hz"]
         data = [f, spec.psd]
