@@ -55,7 +55,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._kernels.frf import modal_frf, second_order_frf
+from ._kernels.frf import modal_frf, pack_sections, second_order_frf
 from .errors import ModelError, ParameterError, UnitError
 from .model import ELEMENT_NAMES, INPUT_NAMES, STATE_NAMES_6, LinearModel, NonlinearModel
 
@@ -286,42 +286,25 @@ def _modal_coefficients(bt: _Batch) -> dict:
         W = Vi @ bt.B                       # (nb, ns, 4)
         CV = bt.Cs @ V                      # (nb, nout, ns)
         R = CV.transpose(0, 2, 1)[:, :, :, None] * W[:, :, None, :]  # (nb, ns, nout, 4)
-    R = R.reshape(nb, -1, nch)
+    R = np.ascontiguousarray(R.reshape(nb, -1, nch))
     im = lam.imag
-    key = np.where(im > 0, 0, np.where(im == 0, 1, 2))
-    order = np.argsort(key, axis=1, kind="stable")
-    n2 = (im > 0).sum(1)
-    n1 = (im == 0).sum(1)
-    ok_pairs = n2 == (im < 0).sum(1)
-    n2max, n1max = int(n2.max()), int(n1.max())
-    ar2 = np.arange(n2max)
-    idx2 = np.take_along_axis(order, np.minimum(ar2[None], order.shape[1] - 1), 1)
-    m2 = ar2[None] < n2[:, None]
-    l2 = np.take_along_axis(lam, idx2, 1)
-    r2 = np.take_along_axis(R, idx2[:, :, None], 1)
-    p = np.where(m2, np.abs(l2) ** 2, 1.0)
-    q = np.where(m2, -2.0 * l2.real, 1.0)
-    beta = np.where(m2[:, :, None], 2.0 * r2.real, 0.0)
-    alpha = np.where(m2[:, :, None], -2.0 * (r2 * np.conj(l2)[:, :, None]).real, 0.0)
-    ar1 = np.arange(n1max)
-    pos1 = np.minimum(n2[:, None] + ar1[None], order.shape[1] - 1)
-    idx1 = np.take_along_axis(order, pos1, 1)
-    m1 = ar1[None] < n1[:, None]
-    lam1 = np.where(m1, np.take_along_axis(lam, idx1, 1).real, -1.0)
-    r1 = np.where(m1[:, :, None], np.take_along_axis(R, idx1[:, :, None], 1).real, 0.0)
-    finite = (np.isfinite(cond) & np.all(np.isfinite(alpha), axis=(1, 2))
-              & np.all(np.isfinite(beta), axis=(1, 2)) & np.all(np.isfinite(r1), axis=(1, 2))
-              & ok_pairs)
-    # neutralise non-finite rows so the kernel stays finite; they fall back anyway
-    for arr, fill in ((p, 1.0), (q, 1.0), (alpha, 0.0), (beta, 0.0), (lam1, -1.0), (r1, 0.0)):
-        arr[~finite] = fill
-    bt.modal = dict(
-        lam=lam, cond=np.where(finite, cond, np.inf),
-        p=np.ascontiguousarray(p), q=np.ascontiguousarray(q),
-        alpha=np.ascontiguousarray(alpha), beta=np.ascontiguousarray(beta),
-        lam1=np.ascontiguousarray(lam1), r1=np.ascontiguousarray(r1),
-        n2=np.where(finite, n2, 0).astype(np.int64), n1=np.where(finite, n1, 0).astype(np.int64),
-        d=np.ascontiguousarray(bt.Ds.reshape(nb, nch)))
+    n2max = max(int((im > 0).sum(1).max()), 1)
+    n1max = max(int((im == 0).sum(1).max()), 1)
+    p = np.ones((nb, n2max))
+    q = np.ones((nb, n2max))
+    alpha = np.zeros((nb, n2max, nch))
+    beta = np.zeros((nb, n2max, nch))
+    lam1 = np.full((nb, n1max), -1.0)
+    r1 = np.zeros((nb, n1max, nch))
+    n2 = np.zeros(nb, dtype=np.int64)
+    n1 = np.zeros(nb, dtype=np.int64)
+    ok = pack_sections(np.ascontiguousarray(lam), R, p, q, alpha, beta, lam1, r1, n2, n1)
+    finite = ok & np.isfinite(cond)
+    n2[~finite] = 0
+    n1[~finite] = 0
+    bt.modal = dict(lam=lam, cond=np.where(finite, cond, np.inf), p=p, q=q, alpha=alpha,
+                    beta=beta, lam1=lam1, r1=r1, n2=n2, n1=n1,
+                    d=np.ascontiguousarray(bt.Ds.reshape(nb, nch)))
     return bt.modal
 
 

@@ -185,3 +185,72 @@ def second_order_frf(w, M, C, K, G, Pz, Pv, Pa, Pu, out):  # pragma: no cover - 
                         coef = complex(Pz[b, o, k] - w2 * Pa[b, o, k], wi * Pv[b, o, k])
                         acc += coef * Z[k, n + c]
                     out[b, i, o, c] = acc
+
+
+@njit(cache=True, error_model="numpy")
+def pack_sections(lam, R, p, q, alpha, beta, lam1, r1, n2, n1):  # pragma: no cover
+    """Pole-residue pairs -> real second-order sections (see :func:`modal_frf`).
+
+    Parameters
+    ----------
+    lam : complex128[nb, ns]
+        Eigenvalues (real ones with imaginary part exactly 0, as LAPACK gives).
+    R : complex128[nb, ns, nch]
+        Residues of each eigenvalue for each channel.
+    p, q, alpha, beta, lam1, r1 : float64 arrays
+        Outputs, shaped as :func:`modal_frf` takes them (padded), written in place.
+    n2, n1 : int64[nb]
+        Outputs: number of pair and real sections per system.
+
+    Returns
+    -------
+    ok : bool[nb]
+        False where the eigenvalues do not come in conjugate pairs or a
+        coefficient is not finite (the system must not use the modal form).
+    """
+    nb, ns = lam.shape
+    nch = R.shape[2]
+    ok = np.ones(nb, dtype=np.bool_)
+    for b in range(nb):
+        k2 = 0
+        k1 = 0
+        nneg = 0
+        for k in range(ns):
+            lr = lam[b, k].real
+            li = lam[b, k].imag
+            if li > 0:
+                p[b, k2] = lr * lr + li * li
+                q[b, k2] = -2.0 * lr
+                for c in range(nch):
+                    rr = R[b, k, c].real
+                    ri = R[b, k, c].imag
+                    beta[b, k2, c] = 2.0 * rr
+                    alpha[b, k2, c] = -2.0 * (rr * lr + ri * li)
+                k2 += 1
+            elif li == 0:
+                lam1[b, k1] = lr
+                for c in range(nch):
+                    r1[b, k1, c] = R[b, k, c].real
+                k1 += 1
+            else:
+                nneg += 1
+        n2[b] = k2
+        n1[b] = k1
+        good = nneg == k2
+        for s in range(k2):
+            if not (np.isfinite(p[b, s]) and np.isfinite(q[b, s])):
+                good = False
+            for c in range(nch):
+                if not (np.isfinite(alpha[b, s, c]) and np.isfinite(beta[b, s, c])):
+                    good = False
+        for s in range(k1):
+            if not np.isfinite(lam1[b, s]):
+                good = False
+            for c in range(nch):
+                if not np.isfinite(r1[b, s, c]):
+                    good = False
+        if not good:
+            ok[b] = False
+            n2[b] = 0
+            n1[b] = 0
+    return ok
