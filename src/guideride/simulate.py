@@ -184,18 +184,23 @@ def _rk4_amp(z):
     return np.abs(1 + z + z * z / 2 + z ** 3 / 6 + z ** 4 / 24)
 
 
-def _eigs(m: _Member, which: str) -> np.ndarray:
+def _jac(m: _Member, which: str) -> np.ndarray:
+    """Jacobian of the state derivative with each law at its stiffest slope
+    (``"stiff"``) or at its slope at 0 (``"eq"``), lag states left out."""
     n = m.n
     if which == "stiff":
         k = np.array([h.max_slope for h in m.hinges])
     else:
-        k = np.array([float(Hinge(h.k0, h.breaks, h.dk, h.amplitude, h.width).slope(0.0))
-                      for h in m.hinges])
+        k = np.array([float(h.slope(0.0)) for h in m.hinges])
     J = np.zeros((2 * n, 2 * n))
     J[:n, n:] = np.eye(n)
     J[n:, :n] = m.Bd @ (k[:, None] * m.Az)
     J[n:, n:] = m.Bd @ (k[:, None] * m.Av)
-    lam = np.linalg.eigvals(J)
+    return J
+
+
+def _eigs(m: _Member, which: str) -> np.ndarray:
+    lam = np.linalg.eigvals(_jac(m, which))
     lag = -m.V / m.sigma[m.sigma > 0]
     return np.concatenate([lam, lag])
 
@@ -651,11 +656,27 @@ def _equilibrium(pack, u0, N):
             d, _ = _acc(sub, xx, uj)
             return d[n:2 * n, 0]
 
-        sol = root(f, np.zeros(n), method="hybr", options={"xtol": 1e-14})
-        if not sol.success or np.max(np.abs(f(sol.x))) > 1e-6 * max(1.0, np.max(np.abs(
-                f(np.zeros(n))))):
+        a0 = f(np.zeros(n))
+        guesses = [np.zeros(n)]
+        for which in ("eq", "stiff"):
+            Kq = _jac(pack.members[j], which)[n:, :n]
+            try:
+                guesses.append(-np.linalg.solve(Kq, a0))
+            except np.linalg.LinAlgError:
+                pass
+        best = None
+        for g0 in guesses:
+            for meth in ("hybr", "lm"):
+                sol = root(f, g0, method=meth, options={"xtol": 1e-15})
+                res = float(np.max(np.abs(f(sol.x))))
+                if best is None or res < best[0]:
+                    best = (res, sol)
+            if best[0] <= 1e-10 * max(1.0, float(np.max(np.abs(a0)))):
+                break
+        res, sol = best
+        if not res <= 1e-8 * max(1.0, float(np.max(np.abs(a0)))):
             raise ModelError(f"no static equilibrium found for the initial inputs "
-                             f"(member {j}): {sol.message}; give x0")
+                             f"(member {j}; residual {res:.3g} m/s^2): {sol.message}; give x0")
         x[:n, j] = sol.x
     return x
 
