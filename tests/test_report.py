@@ -79,6 +79,10 @@ def test_results_json_tables(fast_report):
     # Table 4: C_t-bar printed 8.86, ours 8.95 (ERRATA)
     ct = next(x for x in r["tables"]["4"]["rows"] if x["quantity"] == "C_t")
     assert ct["ours"] == pytest.approx(8.952, abs=1e-3) and ct["errata"]
+    # numbers in the text: tau = 2 d1/V = 0.72 s (ERRATA: 2 d1, not 2 d2)
+    tau = next(x for x in r["text_values"]["rows"] if x["quantity"] == "tau_s")
+    assert tau["ours"] == pytest.approx(0.72, abs=1e-3) and tau["errata"] == "delay"
+    assert (out / "data" / "text_values.json").is_file()
 
 
 def test_table5_against_printed(fast_report):

@@ -343,6 +343,46 @@ def table7(p: VehicleParameters) -> Table:
                  errata=["appendix-b", "appendix-c", "slip-sign"])
 
 
+def text_values(p: VehicleParameters) -> Table:
+    """Numbers printed in the report's text (not in a table), against ours.
+
+    Values the text gives as "about" are compared with a 5 % allowance.
+    """
+    from .roughness import roughness_preset
+
+    rv = report_values()["text"]
+    m = compute_modes(linearize(p, dof=6))
+    fig11 = roughness_preset("airtrans-fig11")
+    ft, inch = 0.3048, _IN
+    ours = {
+        "f1_hz": m.undamped[0].frequency_hz, "f2_hz": m.undamped[1].frequency_hz,
+        "f3_hz": 0.5 * (m.undamped[2].frequency_hz + m.undamped[3].frequency_hz),
+        "f_star_hz": nondimensional(p).w_star_rad_s / (2 * math.pi),
+        "tau_s": p.tau,
+        "AV_in2_hz": fig11.normalization(p.V) / inch**2,
+        "A_in2_per_ft": fig11.constant * ft / inch**2, "A_ft": fig11.constant / ft,
+        "K_800ft_in2_per_ft1.8": roughness_preset("airtrans-800ft").constant
+        * ft**1.8 / inch**2,
+        "K_150ft_in2_per_ft1.8": roughness_preset("airtrans-150ft").constant
+        * ft**1.8 / inch**2,
+    }
+    rows = []
+    for k, e in rv.items():
+        rel = _rel(e["printed"], ours[k])
+        flag = _flag(rel, e.get("errata"), 0.05 if e.get("about") else NOTABLE_REL)
+        if flag == "notable" and e.get("note"):
+            flag = "noted"  # not in ERRATA; explained by a note in the package data
+        rows.append({"quantity": k, "printed": e["printed"], "ours": ours[k], "rel_diff": rel,
+                     "note": ("about; " if e.get("about") else "") + e["where"]
+                     + (f". {e['note']}" if e.get("note") else ""),
+                     "errata": e.get("errata"), "flag": flag})
+    return Table(0, "Numbers printed in the text", ["quantity", "printed", "ours",
+                                                    "rel_diff", "note"], rows,
+                 notes=["f3: the mean of modes 3 and 4 (4.05 and 4.18 Hz). The roughness "
+                        "constants are the presets of guideride.roughness, converted back. "
+                        "'about' values: 5 % allowance."])
+
+
 def table8(study) -> Table:
     rv = report_values()["table8"]
     rows = []
@@ -577,7 +617,7 @@ color:#222;line-height:1.4}
 table{border-collapse:collapse;margin:0.5em 0 1em;font-size:0.85em}
 td,th{border:1px solid #bbb;padding:2px 6px;text-align:right}
 th{background:#eee}td.t{text-align:left}
-tr.notable td{background:#fdd}tr.explained td{background:#ffe9b3}
+tr.notable td{background:#fdd}tr.explained td,tr.noted td{background:#ffe9b3}
 figure{margin:1em 0}figcaption{font-size:0.9em}img{max-width:100%}
 .note{font-size:0.9em;color:#444}.ok{color:#060}.bad{color:#a00}
 """
@@ -604,7 +644,8 @@ def _errata_link(key):
 
 
 def _table_html(t: Table) -> str:
-    out = [f'<h3 id="table{t.number}">Table {t.number}. {html.escape(t.title)}</h3>']
+    head = f"Table {t.number}. " if t.number else ""
+    out = [f'<h3 id="table{t.number or "-text"}">{head}{html.escape(t.title)}</h3>']
     cols = t.columns + ["errata"]
     out.append("<table><tr>" + "".join(f"<th>{html.escape(c)}</th>" for c in cols) +
                "</tr>")
@@ -680,7 +721,8 @@ def _sensitivity_explanation(study) -> str:
 
 
 def _index_html(tables, figures, study, summary, notes) -> str:
-    toc = " ".join(f'<a href="#table{t.number}">T{t.number}</a>' for t in tables) + " | " + \
+    toc = " ".join(f'<a href="#table{t.number}">T{t.number}</a>' for t in tables
+                   if t.number) + " | <a href='#table-text'>text</a> | " + \
         " ".join(f'<a href="#figure{f.number}">F{f.number}</a>' for f in figures)
     errata = report_values()["errata"]
     body = [
@@ -694,8 +736,9 @@ def _index_html(tables, figures, study, summary, notes) -> str:
         "<a href='#nonumbers'>no numbers</a></p>",
         "<h2>Summary</h2><ul>",
         f"<li>{summary['compared']} printed numeric cells compared; "
-        f"{summary['notable_explained']} differ by more than 1 % (shapes: 0.02) and are "
-        f"explained by ERRATA; {summary['notable_unexplained']} differ and are not.</li>",
+        f"{summary['notable_explained']} differ by more than 1 % (shapes: 0.02; 'about' "
+        "values in the text: 5 %) and are explained, by ERRATA (linked) or by a note; "
+        f"{summary['notable_unexplained']} differ and are not.</li>",
     ]
     for item in summary["explained_cells"]:
         link = f" ({_errata_link(item['errata'])})" if item["errata"] else ""
@@ -727,7 +770,8 @@ def _cell_text(t, r) -> str:
     ours = r.get("ours", r.get("ours_nominal"))
     diff = (f" ({_rel_fmt(r['rel_diff'])})" if r.get("rel_diff") is not None else
             f" (diff {r['diff']:+.3f})" if r.get("diff") is not None else "")
-    return f"Table {t.number}: {mode}{q}: printed {printed}, ours {_fmt(ours)}{diff}"
+    where = f"Table {t.number}" if t.number else "Text"
+    return f"{where}: {mode}{q}: printed {printed}, ours {_fmt(ours)}{diff}"
 
 
 def _count(tables):
@@ -740,6 +784,8 @@ def _count(tables):
                 compared += 1
             if r.get("flag") == "explained":
                 explained.append((_cell_text(t, r), r.get("errata")))
+            elif r.get("flag") == "noted":
+                explained.append((_cell_text(t, r) + f" -- {r.get('note', '')}", None))
             elif r.get("flag") == "notable":
                 unexplained.append(_cell_text(t, r))
     return compared, explained, unexplained
@@ -848,6 +894,8 @@ def reproduce(out_dir, *, fast: bool = False, measured=None,
         study = _part("sensitivity study", table8_study, base=p, f_hz=s.frequencies(),
                       progress=False)
         tables.append(_part("Table 8", table8, study))
+        say("numbers in the text")
+        tables.append(_part("numbers in the text", text_values, p))
         figures: list[tuple[Figure, dict]] = []
         jobs = [(5, lambda: figure5(p, s)), (6, lambda: figure6(p, s))]
         for num, dof, ell_in in ((7, 6, 0), (8, 6, 48), (9, 4, 0), (10, 4, 48)):
@@ -861,7 +909,8 @@ def reproduce(out_dir, *, fast: bool = False, measured=None,
             figures.append(_part(f"Figure {num}", job))
         say("writing files")
         for t in tables:
-            (tmp / "data" / f"table{t.number}.json").write_text(
+            name = f"table{t.number}.json" if t.number else "text_values.json"
+            (tmp / "data" / name).write_text(
                 json.dumps(_clean_nan(t.to_dict()), indent=1, default=_json_default),
                 encoding="utf-8")
         for fg, data in figures:
@@ -888,7 +937,9 @@ def reproduce(out_dir, *, fast: bool = False, measured=None,
                  "Figures 5-19 are curves without tables: ours are given as data "
                  "(data/figureNN.csv) but there are no printed numbers to compare."]
         figs = [f for f, _ in figures]
-        results = {"summary": summary, "tables": {str(t.number): t.to_dict() for t in tables},
+        results = {"summary": summary,
+                   "tables": {str(t.number): t.to_dict() for t in tables if t.number},
+                   "text_values": next(t.to_dict() for t in tables if not t.number),
                    "figures": {str(f.number): {"title": f.title, "caption": f.caption,
                                                "png": f"figures/figure{f.number:02d}.png",
                                                "data": f"data/{f.data_file}",

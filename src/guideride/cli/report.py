@@ -51,7 +51,7 @@ def reproduce_cmd(out_dir, fast, measured_file, calibrate_at, params_file, prese
     except ReproduceError as exc:
         raise click.ClickException(f"reproduce failed: {exc}") from None
     s = res.summary
-    click.echo(f"{res.out_dir / 'index.html'}: {len(res.tables)} tables, "
+    click.echo(f"{res.out_dir / 'index.html'}: {sum(1 for t in res.tables if t.number)} tables, "
                f"{len(res.figures)} figures, {s['compared']} printed cells compared, "
                f"{s['notable_unexplained']} unexplained differences ({res.seconds:.1f} s)")
 
