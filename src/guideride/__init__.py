@@ -14,6 +14,7 @@ Quick start::
 """
 
 from . import laws as _laws  # noqa: F401  (registers the [guidewheel] ... TOML tables)
+from . import profiles
 from .elements import ElementLaw, LinearLaw, linear_laws
 from .errors import (
     GuiderideError,
@@ -30,6 +31,13 @@ from .frequency import (
     frequency_response,
     log_band,
     sidewall_response,
+)
+from .laws import (
+    LawParameters,
+    law_parameters,
+    nonlinear_laws,
+    nonlinear_model,
+    with_law_parameters,
 )
 from .model import LinearModel, NonlinearModel, linearize, w_star, x_star
 from .modes import Modes, modes
@@ -49,6 +57,7 @@ from .parameters import (
     preset,
 )
 from .roughness import Roughness, load_roughness_csv, omega2, omega28, roughness_preset
+from .simulate import TimeHistory, figure5, simulate, stability_limit
 from .spectra import Spectrum, acceleration_spectrum, ride_numbers
 
 __version__ = "0.1.0"
@@ -67,4 +76,8 @@ __all__ += [
     "FrequencyResponse", "SidewallResponse", "find_peaks", "frequency_response", "log_band",
     "sidewall_response", "Roughness", "load_roughness_csv", "omega2", "omega28",
     "roughness_preset", "Spectrum", "acceleration_spectrum", "ride_numbers",
+]
+__all__ += [  # time domain (issue 4)
+    "TimeHistory", "figure5", "simulate", "stability_limit", "LawParameters", "law_parameters",
+    "nonlinear_laws", "nonlinear_model", "with_law_parameters", "profiles",
 ]

@@ -146,7 +146,23 @@ class GuidewayParameters:
 
 @dataclass(frozen=True)
 class LawParameters:
-    """All element-law parameters (one attribute per TOML table)."""
+    """All element-law parameters (one attribute per TOML table).
+
+    Attributes
+    ----------
+    guidewheel : GuidewheelParameters
+        ``[guidewheel]`` (K1, Figure 2).
+    guidebar_stop : GuidebarStopParameters
+        ``[guidebar_stop]`` (K2, Figure 3).
+    funk_spring : FunkSpringParameters
+        ``[funk_spring]`` (K4, Figure 4).
+    tyre : TyreParameters
+        ``[tyre]`` (C, C_t).
+    damper : DamperParameters
+        ``[damper]`` (B_w).
+    guideway : GuidewayParameters
+        ``[guideway]`` (gap, curve radius).
+    """
 
     guidewheel: GuidewheelParameters = field(default_factory=GuidewheelParameters)
     guidebar_stop: GuidebarStopParameters = field(default_factory=GuidebarStopParameters)
@@ -258,7 +274,12 @@ def _parse(table: str, key: str, spec: _Key, value):
 
 
 def law_parameters(params: VehicleParameters) -> LawParameters:
-    """The element-law parameters of a vehicle (defaults when it has none)."""
+    """The element-law parameters of a vehicle (defaults when it has none).
+
+    Parameters
+    ----------
+    params : VehicleParameters
+    """
     laws = getattr(params, "laws", None)
     return DEFAULT_LAWS if laws is None else laws
 

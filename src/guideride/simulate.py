@@ -212,6 +212,10 @@ def stability_limit(model) -> tuple[float, complex]:
     slope at equilibrium and at its stiffest slope (contact segments, end
     stops); only eigenvalues with a negative real part are considered. The
     RK4 amplification ``|1 + z + z^2/2 + z^3/6 + z^4/24|`` must not exceed 1.
+
+    Parameters
+    ----------
+    model : NonlinearModel or LinearModel
     """
     m = _member(model, None)
     return _limit([m])
@@ -291,7 +295,13 @@ class TimeHistory:
         return int(self.meta.get("n_members", 1))
 
     def member(self, i: int) -> TimeHistory:
-        """One member of an ensemble as a single-run history."""
+        """One member of an ensemble as a single-run history.
+
+        Parameters
+        ----------
+        i : int
+            Member index.
+        """
         if not self.ensemble:
             if i != 0:
                 raise IndexError("a single run has only member 0")
@@ -337,7 +347,13 @@ class TimeHistory:
         return head, np.column_stack(cols)
 
     def to_csv(self, path) -> None:
-        """Write a CSV file (atomically); see :meth:`columns` for the columns."""
+        """Write a CSV file (atomically); see :meth:`columns` for the columns.
+
+        Parameters
+        ----------
+        path : str or path
+            The file.
+        """
         from .cli._common import atomic_write
 
         head, data = self.columns()
@@ -382,7 +398,13 @@ class TimeHistory:
 
     def to_netcdf(self, path) -> None:
         """Write NetCDF via :meth:`to_xarray`, atomically (engine h5netcdf, else
-        netCDF4, else scipy's netCDF3, whichever is installed)."""
+        netCDF4, else scipy's netCDF3, whichever is installed).
+
+        Parameters
+        ----------
+        path : str or path
+            The file.
+        """
         import os
         import tempfile
         from pathlib import Path
@@ -400,7 +422,17 @@ class TimeHistory:
             raise
 
     def plot(self, ax=None, *, states: Sequence[str] = (), label: str | None = None):
-        """Plot ``y`` (and optionally some states) against time; returns the axes."""
+        """Plot ``y`` (and optionally some states) against time; returns the axes.
+
+        Parameters
+        ----------
+        ax : matplotlib axes, optional
+            Where to draw; default a new figure.
+        states : sequence of str
+            State columns (:data:`STATE_COLUMNS`, e.g. ``"x_f_m"``) to add.
+        label : str, optional
+            Legend label of ``y``.
+        """
         import matplotlib.pyplot as plt
 
         if ax is None:
