@@ -176,6 +176,11 @@ def test_batch_equals_single(air):
     for i, m in enumerate(models):
         np.testing.assert_array_equal(rb.H[i], frequency_response(
             m, F[::10], outputs=("acceleration", "psi")).H)
+    grid = np.empty((2, 2), dtype=object)
+    grid[0, 0], grid[0, 1], grid[1, 0], grid[1, 1] = models[0], models[1], models[2], models[0]
+    r2 = sidewall_response(grid, F[::100])
+    assert r2.H.shape == (2, 2, F[::100].size, 1, 1) and r2.tau.shape == (2, 2)
+    np.testing.assert_array_equal(r2.G[1, 1], r2.G[0, 0])
 
 
 def test_fallback_and_mixed_batch(air, monkeypatch):
@@ -264,6 +269,8 @@ def test_find_peaks_on_response_and_kinematic_phase(m6):
             assert p.delay_phase == pytest.approx(0.5, abs=1e-6)
     assert any(p.kind == "peak" for p in pk)
     assert set(pk[0].to_dict()) == {"kind", "frequency_hz", "magnitude", "delay_phase"}
+    with pytest.raises(ParameterError, match="not in this response's outputs"):
+        find_peaks(sw, 0.3, 10, output="psi")
 
 
 def test_single_contact_variant(air, m6):

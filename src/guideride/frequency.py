@@ -235,6 +235,15 @@ class _Batch:
         return self.M.shape[0]
 
 
+def _batch_of(models: list, shape: tuple):
+    """The models back in their batch shape: one model, or an object array."""
+    if not shape:
+        return models[0]
+    arr = np.empty(len(models), dtype=object)
+    arr[:] = models
+    return arr.reshape(shape)
+
+
 def _prepare(model, outputs) -> _Batch:
     models, shape = _as_models(model)
     if isinstance(outputs, str):
@@ -683,8 +692,7 @@ def sidewall_response(model, f_hz, *, ell: float | None = None, walls: str = "on
         models = [m.with_ell(e) for m in models]
     if variant == "single-contact":
         models = [single_contact_model(m) for m in models]
-    comp = frequency_response(models if shape else models[0], f, outputs=outputs,
-                              method=method)
+    comp = frequency_response(_batch_of(models, shape), f, outputs=outputs, method=method)
     tau = np.array([m.params.tau for m in models]).reshape(shape)
     H4 = comp.H  # (*batch, nf, nout, 4)
     delay = np.exp(-1j * 2 * np.pi * f[:, None] * tau[..., None, None])[..., :, :]
@@ -769,7 +777,10 @@ def find_peaks(model_or_response, fmin=0.1, fmax=30.0, *, ell=None, variant: str
         resp = model_or_response
         if resp.batch_shape:
             raise ParameterError("model", "find_peaks takes one vehicle, not a batch")
-        oi = resp.outputs.index(output) if output in resp.outputs else 0
+        if output not in resp.outputs:
+            raise ParameterError("output", f"{output!r} is not in this response's outputs "
+                                 f"{resp.outputs}; pass output=")
+        oi = resp.outputs.index(output)
         sel = (resp.f_hz >= lo) & (resp.f_hz <= hi)
         f = resp.f_hz[sel]
         g = np.abs(resp.G[sel, oi])

@@ -40,7 +40,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .errors import ParameterError
-from .frequency import _as_models, frequency_axis, log_band, require_stable, sidewall_response
+from .frequency import (
+    _as_models,
+    _batch_of,
+    frequency_axis,
+    log_band,
+    require_stable,
+    sidewall_response,
+)
 from .roughness import Roughness, roughness_preset
 from .weighting import wd_magnitude
 
@@ -348,7 +355,7 @@ def acceleration_spectrum(model, roughness, f_hz, *, walls: str = "one", coheren
     models, shape = _as_models(model)
     for m in models:
         require_stable(m)
-    sw = sidewall_response(models if shape else models[0], f, ell=ell, walls=walls,
+    sw = sidewall_response(_batch_of(models, shape), f, ell=ell, walls=walls,
                            variant=variant, outputs=(output,), method=method)
     speeds = np.array([m.params.V for m in models])
     H = sw.H.reshape(len(models), f.size, 1, -1)[:, :, 0, :]   # (nb, nf, nwalls)
