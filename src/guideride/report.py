@@ -183,6 +183,14 @@ def table1(p: VehicleParameters) -> Table:
                      "ours": ours, "rel_diff": rel, "also_printed": r.get("also_printed"),
                      "note": r.get("note", ""), "errata": r.get("errata"),
                      "flag": _flag(rel, r.get("errata"))})
+        if r.get("also"):  # the same quantity printed a second time in other units
+            a = r["also"]
+            ours_a = _in_unit(key, getattr(p, key), a["unit"])
+            rel_a = _rel(a["printed"], ours_a)
+            rows.append({"quantity": f"{key} (also printed)", "unit": a["unit"],
+                         "printed": a["printed"], "ours": ours_a, "rel_diff": rel_a,
+                         "note": r.get("note", ""), "errata": r.get("errata"),
+                         "flag": _flag(rel_a, r.get("errata"))})
     return Table(1, rv["title"], ["quantity", "unit", "printed", "ours", "rel_diff", "note"],
                  rows, notes=["Ours are the airtrans preset (guideride.airtrans()), "
                               "converted to the report's units."])
@@ -259,8 +267,11 @@ def table5(p: VehicleParameters) -> Table:
         ours = _match_sign(ours, ref)
         ours_shapes[pm["mode"]] = ours
         printed_shapes[pm["mode"]] = ref
-        for q, printed, ours_v in (("omega_bar", pm["omega_bar"], um.omega_bar),
-                                   ("f_hz", pm["f_hz"], um.frequency_hz)):
+        freqs = [("omega_bar", pm["omega_bar"], um.omega_bar),
+                 ("f_hz", pm["f_hz"], um.frequency_hz)]
+        if pm.get("f_hz_also_printed") is not None:
+            freqs.append(("f_hz (also printed)", pm["f_hz_also_printed"], um.frequency_hz))
+        for q, printed, ours_v in freqs:
             rel = _rel(printed, ours_v)
             rows.append({"mode": pm["mode"], "quantity": q, "printed": printed,
                          "printed_errata": None, "ours": ours_v, "rel_diff": rel,
