@@ -1,0 +1,129 @@
+"""``guideride simulate`` (issue 4): CSV header with units, JSON summary, NetCDF and
+PNG outputs, the law tables in ``guideride params``, and bad input as exit 2 with
+one line on stderr naming the parameter."""
+
+import json
+
+import numpy as np
+import pytest
+
+import guideride as gr
+from guideride.cli import main
+
+IN = 0.0254
+
+
+def run(capsys, *argv):
+    rc = main(list(argv))
+    out, err = capsys.readouterr()
+    return rc, out, err
+
+
+def test_simulate_csv_matches_api(capsys, tmp_path):
+    f = tmp_path / "y.csv"
+    rc, out, err = run(capsys, "simulate", "--duration", "0.5 s", "--dt", "1e-4",
+                       "--save-dt", "1e-3", "--csv", str(f))
+    assert rc == 0, err
+    lines = f.read_text().splitlines()
+    head = lines[0].split(",")
+    assert head[:3] == ["t_s", "y_m_s2", "x_f_m"] and "psi_rad" in head
+    data = np.loadtxt(f, delimiter=",", skiprows=1)
+    th = gr.simulate(gr.nonlinear_model(gr.airtrans()), gr.profiles.step(0.25 * IN),
+                     duration=0.5, dt=1e-4, save_dt=1e-3)
+    np.testing.assert_array_equal(data[:, 1], th.y)
+
+
+def test_simulate_json_linear(capsys):
+    rc, out, err = run(capsys, "simulate", "--model", "linear", "--duration", "1",
+                       "--dt", "1e-4", "--ell", "48 in", "--json")
+    assert rc == 0, err
+    d = json.loads(out)
+    assert d["model"] == "linear" and d["dt_s"] == 1e-4
+    assert d["peak_y_m_s2"] == pytest.approx(-0.6476, abs=1e-3)
+    assert d["peak_t_s"] == pytest.approx(0.23, abs=0.005)
+    assert d["contact_lost"] is False
+
+
+@pytest.mark.parametrize("kind", ["bump", "sine"])
+def test_simulate_other_inputs(capsys, kind):
+    rc, out, err = run(capsys, "simulate", "--input", kind, "--wavelength", "3 m",
+                       "--amplitude", "0.1 in", "--duration", "0.3", "--dof", "4", "--json")
+    assert rc == 0, err
+    assert json.loads(out)["dof"] == 4
+
+
+def test_simulate_roughness_netcdf_plot(capsys, tmp_path):
+    nc, png = tmp_path / "r.nc", tmp_path / "r.png"
+    argv = ["simulate", "--input", "roughness", "--roughness", "airtrans-800ft", "--seed", "4",
+            "--duration", "0.5", "--netcdf", str(nc), "--plot", str(png)]
+    rc, out, err = run(capsys, *argv)
+    assert rc == 0, err
+    import xarray as xr
+
+    with xr.open_dataset(nc) as ds:
+        y1 = ds["y"].values.copy()
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    rc, out, err = run(capsys, *argv)  # reproducible with the seed
+    with xr.open_dataset(nc) as ds:
+        np.testing.assert_array_equal(ds["y"].values, y1)
+
+
+def test_simulate_profile_file(capsys, tmp_path):
+    f = tmp_path / "p.csv"
+    s = np.linspace(0, 20, 201)
+    f.write_text("s_m,left_m,right_m\n" + "\n".join(
+        f"{float(a)!r},{float(0.002 * np.sin(a))!r},0.0" for a in s) + "\n")
+    rc, out, err = run(capsys, "simulate", "--input", str(f), "--duration", "2", "--json")
+    assert rc == 0, err
+    rc, out, err = run(capsys, "simulate", "--input", str(f), "--duration", "3")
+    assert rc == 2 and "repeat" in err and err.count("\n") == 1
+    rc, out, err = run(capsys, "simulate", "--input", str(f), "--duration", "3", "--repeat",
+                       "--json")
+    assert rc == 0, err
+
+
+@pytest.mark.parametrize("argv, word", [
+    (["--duration", "0"], "duration"),
+    (["--duration", "-1 s"], "duration"),
+    (["--duration", "1 m"], "duration"),
+    (["--duration", "1", "--dt", "0.05"], "stability limit"),
+    (["--duration", "1", "--csv", "a.csv", "--netcdf", "a.nc"], "--netcdf"),
+    (["--duration", "1", "--input", "nofile.csv"], "--input"),
+    (["--duration", "1", "--input", "roughness", "--roughness", "nothing"], "--roughness"),
+    (["--duration", "1", "--input", "roughness", "--band", "1"], "--band"),
+    (["--duration", "1", "--amplitude", "1 kg"], "amplitude"),
+])
+def test_simulate_bad_input(capsys, tmp_path, monkeypatch, argv, word):
+    monkeypatch.chdir(tmp_path)
+    rc, out, err = run(capsys, "simulate", *argv)
+    assert rc == 2
+    assert word in err and err.count("\n") == 1 and "Traceback" not in err
+
+
+@pytest.mark.parametrize("text, word", [
+    ("s_m,left_m,right_m\n0,0,0\n1,,0\n", "empty cell"),
+    ("s_m,left_m,right_m\n0,0,0\n1,x,0\n", "not a number"),
+    ("s_m,left_m,right_m\n0,0,0\n0,0,0\n", "increase"),
+])
+def test_simulate_bad_profile_file(capsys, tmp_path, text, word):
+    f = tmp_path / "bad.csv"
+    f.write_text(text)
+    rc, out, err = run(capsys, "simulate", "--input", str(f), "--duration", "0.1")
+    assert rc == 2 and word in err and err.count("\n") == 1
+
+
+def test_params_prints_law_tables_and_reads_back(capsys, tmp_path):
+    rc, out, err = run(capsys, "params")
+    assert rc == 0
+    for t in ("[guidewheel]", "[guidebar_stop]", "[funk_spring]", "[tyre]", "[damper]",
+              "[guideway]"):
+        assert t in out
+    f = tmp_path / "p.toml"
+    f.write_text(out.replace('gap = "0.0 m"', 'gap = "0.5 in"'))
+    rc, out2, err = run(capsys, "params", "--params", str(f))
+    assert rc == 0, err
+    assert 'gap = "0.0127 m"' in out2
+    assert gr.load_parameters(f).laws.guideway.gap == pytest.approx(0.5 * IN)
+    f.write_text(out2)
+    rc, out3, err = run(capsys, "params", "--params", str(f))
+    assert out3 == out2
