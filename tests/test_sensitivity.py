@@ -246,3 +246,14 @@ def test_unstable_case_is_nan_not_an_abort(capsys):
     assert np.isnan(ds["rms_m_s2"].values[2]) and np.all(np.isnan(ds["psd"].values[2]))
     assert np.isfinite(ds["rms_m_s2"].values[1])
     assert "unstable" in capsys.readouterr().err
+
+
+def test_cli_sweep_json_unstable_is_null():
+    import json
+
+    r = CliRunner().invoke(cli, ["sensitivity", "--vary", "C_t=40", "--analysis", "rms",
+                                 "--band", "0.1:30:100", "--json", "--quiet"])
+    assert r.exit_code == 0, r.output
+    d = json.loads(r.stdout)
+    assert d["data_vars"]["rms_m_s2"]["data"][1] is None
+    assert d["data_vars"]["stable"]["data"] == [1.0, 0.0]
