@@ -647,10 +647,8 @@ def _initial(pack, U_of, x0):
         if np.any(d[n:2 * n] != 0.0):
             x = _equilibrium(pack, u0, N)
     if nl:  # lag states start at their arguments (steady)
-        _, s = _acc(pack, x, u0)
         for e in np.nonzero(pack.lag_of >= 0)[0]:
             x[2 * n + pack.lag_of[e]] = _raw_arg(pack, e, x, u0)
-        _ = s
     return np.ascontiguousarray(x)
 
 

@@ -164,7 +164,7 @@ def _plot(th, path):
     ax.set_title(f"{th.meta.get('model')} model, {th.meta.get('profile')}")
     buf = io.BytesIO()
     try:
-        fig.savefig(buf, format="png", dpi=120)
+        fig.savefig(buf, format="png", dpi=120, bbox_inches="tight")
     finally:
         plt.close(fig)
     atomic_write(path, buf.getvalue())
