@@ -48,7 +48,6 @@ from .sensitivity import (
     TABLE8_GROUPS,
     VALID_BAND,
     report_values,
-    table8_design,
     table8_study,
     to_netcdf,
 )
@@ -553,7 +552,6 @@ def _spectrum_figure(number, p, s, preset, measured=None):
     if measured is not None:
         from .measured import calibrate
 
-        meas = measured
         if measured.get("calibrate_at_hz"):
             meas_obj = calibrate(measured["data"], f, pn * norm,
                                  at_hz=measured["calibrate_at_hz"])
@@ -565,7 +563,6 @@ def _spectrum_figure(number, p, s, preset, measured=None):
                      + (meas_obj.calibration or "not calibrated (as measured)") + ".")
         extra = {"measured": {"label": meas_obj.label, "f_hz": meas_obj.f_hz,
                               "psd_normalized": mn, "calibration": meas_obj.calibration}}
-        _ = meas
     ylab = ("P_y/(A V) [s$^{-2}$]" if rough.exponent == 2 else "P_y/(K V$^{1.8}$) "
             "[s$^{-1.2}$]")
     _loglog_axes(ax, "frequency f [Hz]", ylab,
@@ -1003,5 +1000,4 @@ def _swap_into_place(tmp: Path, out_dir: Path) -> None:
 
 
 __all__ = ["reproduce", "ReproduceResult", "ReproduceError", "Settings", "table1", "table2",
-           "table3", "table4", "table5", "table6", "table7", "table8"]
-_ = (table8_design,)
+           "table3", "table4", "table5", "table6", "table7", "table8", "text_values"]
