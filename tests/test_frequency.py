@@ -131,11 +131,21 @@ def test_static_limit_is_dc_gain_and_rigid_translation(air, dof):
     # a uniform wall shift u1 = u2 = u3 = u4 translates the vehicle rigidly
     total = H0.sum(axis=-1)
     np.testing.assert_allclose(total, [1, 1, 0, 0, 0, 0], atol=1e-12)
-    # the acceleration vanishes at f = 0 (exactly in the second-order solve, to
-    # round-off against its peak in the modal sum)
-    assert np.abs(frequency_response(m, [0.0], method="direct").H).max() == 0
-    peak = np.abs(frequency_response(m, F).H).max()
-    assert np.abs(frequency_response(m, [0.0]).H).max() <= 1e-13 * peak
+    # the acceleration vanishes at f = 0, exactly, in both kernels (the modal one
+    # takes it as (jw)^2 times the displacement below the lowest pole)
+    for method in ("direct", "modal"):
+        assert np.abs(frequency_response(m, [0.0], method=method).H).max() == 0
+
+
+@pytest.mark.parametrize("dof", [6, 4])
+def test_pointwise_accuracy_at_low_frequency(air, dof):
+    # the acceleration falls like f^2 below the modes; pointwise (not only
+    # against the channel's peak) the modal kernel keeps its digits there
+    m = gr.linearize(air, dof, ell=1.2)
+    f = np.geomspace(1e-3, 100, 2000)
+    H = frequency_response(m, f).H
+    ref = frequency_response(m, f, method="direct").H
+    assert (np.abs(H - ref) / np.abs(ref)).max() <= 1e-11
 
 
 # -- random vehicles ---------------------------------------------------

@@ -14,7 +14,10 @@ polynomial transfer functions. Two exact evaluations are used:
   vehicle, residues ``r_k = (c V)_k (V^-1 B)_k`` and
   ``H = sum_k r_k / (jw - lambda_k) + d``, compiled (numba) as real
   second-order sections (:mod:`guideride._kernels.frf`), O(n) per
-  frequency;
+  frequency. Below the smallest pole magnitude an acceleration output is
+  taken as ``(jw)^2`` times the displacement's modal sum: exactly zero at
+  w = 0 and accurate pointwise where the acceleration falls like f^2 (its own
+  residues cancel there);
 * the **second-order solve** ``(K - w^2 M + jw C) z = G u`` with the output
   ``y = p_z z + p_v (jw z) + p_a (-w^2 z) + p_u u``: no eigenvectors, the
   accuracy reference and the fallback.
@@ -228,6 +231,9 @@ class _Batch:
     B: np.ndarray
     Cs: np.ndarray   # state-space output rows (nb, nout, 2n)
     Ds: np.ndarray   # feed-through (nb, nout, 4)
+    Cs_lo: np.ndarray  # low-frequency rows: acceleration -> its displacement (nb, nout, 2n)
+    Ds_lo: np.ndarray
+    scale_lo: np.ndarray  # (nout,) 1 where the low row is a displacement to scale by -w^2
     modal: dict | None = None
 
     @property
@@ -269,7 +275,13 @@ def _prepare(model, outputs) -> _Batch:
     MiG = np.linalg.solve(M, G)
     Cs = np.concatenate([Pz - Pa @ MiK, Pv - Pa @ MiC], axis=-1)
     Ds = Pu + Pa @ MiG
-    return _Batch(models, shape, outputs, M, C, K, G, Pz, Pv, Pa, Pu, A, B, Cs, Ds)
+    # low-frequency rows: an acceleration output p_a z'' as (jw)^2 times the
+    # displacement p_a z (exact; no cancellation of residues as w -> 0)
+    acc = np.array([o == "acceleration" for o in outputs])
+    Cs_lo = np.where(acc[None, :, None], np.concatenate([Pa, np.zeros_like(Pa)], axis=-1), Cs)
+    Ds_lo = np.where(acc[None, :, None], 0.0, Ds)
+    return _Batch(models, shape, outputs, M, C, K, G, Pz, Pv, Pa, Pu, A, B, Cs, Ds, Cs_lo,
+                  Ds_lo, acc.astype(float))
 
 
 def _modal_coefficients(bt: _Batch) -> dict:
@@ -293,27 +305,48 @@ def _modal_coefficients(bt: _Batch) -> dict:
                     pass
         cond = np.linalg.norm(V, axis=(1, 2)) * np.linalg.norm(Vi, axis=(1, 2))
         W = Vi @ bt.B                       # (nb, ns, 4)
-        CV = bt.Cs @ V                      # (nb, nout, ns)
-        R = CV.transpose(0, 2, 1)[:, :, :, None] * W[:, :, None, :]  # (nb, ns, nout, 4)
-    R = np.ascontiguousarray(R.reshape(nb, -1, nch))
+
+        def residues(Cs):
+            CV = Cs @ V                     # (nb, nout, ns)
+            R = CV.transpose(0, 2, 1)[:, :, :, None] * W[:, :, None, :]  # (nb, ns, nout, 4)
+            return np.ascontiguousarray(R.reshape(nb, -1, nch))
+
+        R = residues(bt.Cs)
+        R_lo = residues(bt.Cs_lo) if bt.scale_lo.any() else R
     im = lam.imag
     n2max = max(int((im > 0).sum(1).max()), 1)
     n1max = max(int((im == 0).sum(1).max()), 1)
-    p = np.ones((nb, n2max))
-    q = np.ones((nb, n2max))
-    alpha = np.zeros((nb, n2max, nch))
-    beta = np.zeros((nb, n2max, nch))
-    lam1 = np.full((nb, n1max), -1.0)
-    r1 = np.zeros((nb, n1max, nch))
-    n2 = np.zeros(nb, dtype=np.int64)
-    n1 = np.zeros(nb, dtype=np.int64)
-    ok = pack_sections(np.ascontiguousarray(lam), R, p, q, alpha, beta, lam1, r1, n2, n1)
-    finite = ok & np.isfinite(cond)
+
+    def pack(R):
+        p = np.ones((nb, n2max))
+        q = np.ones((nb, n2max))
+        alpha = np.zeros((nb, n2max, nch))
+        beta = np.zeros((nb, n2max, nch))
+        lam1 = np.full((nb, n1max), -1.0)
+        r1 = np.zeros((nb, n1max, nch))
+        n2 = np.zeros(nb, dtype=np.int64)
+        n1 = np.zeros(nb, dtype=np.int64)
+        ok = pack_sections(np.ascontiguousarray(lam), R, p, q, alpha, beta, lam1, r1, n2, n1)
+        return ok, p, q, alpha, beta, lam1, r1, n2, n1
+
+    ok, p, q, alpha, beta, lam1, r1, n2, n1 = pack(R)
+    if R_lo is R:
+        ok_lo, alpha_lo, beta_lo, r1_lo = ok, alpha, beta, r1
+    else:
+        ok_lo, _, _, alpha_lo, beta_lo, _, r1_lo, _, _ = pack(R_lo)
+    finite = ok & ok_lo & np.isfinite(cond)
     n2[~finite] = 0
     n1[~finite] = 0
+    # crossover: below the smallest pole magnitude the displacement route is
+    # the better conditioned one
+    wc = np.where(finite & bool(bt.scale_lo.any()), np.abs(lam).min(axis=1), 0.0)
+    scale = np.repeat(bt.scale_lo, 4)
     bt.modal = dict(lam=lam, cond=np.where(finite, cond, np.inf), p=p, q=q, alpha=alpha,
                     beta=beta, lam1=lam1, r1=r1, n2=n2, n1=n1,
-                    d=np.ascontiguousarray(bt.Ds.reshape(nb, nch)))
+                    d=np.ascontiguousarray(bt.Ds.reshape(nb, nch)),
+                    alpha_lo=alpha_lo, beta_lo=beta_lo, r1_lo=r1_lo,
+                    d_lo=np.ascontiguousarray(bt.Ds_lo.reshape(nb, nch)), scale_lo=scale,
+                    wc=np.ascontiguousarray(wc))
     return bt.modal
 
 
@@ -334,7 +367,9 @@ def _run_modal(bt: _Batch, w: np.ndarray, sel=None) -> np.ndarray:
     w = _wgrid(w, p.shape[0])
     out = np.empty((p.shape[0], w.shape[1], nch), dtype=complex)
     modal_frf(w, p, *(np.ascontiguousarray(mc[k][s]) for k in
-                      ("q", "alpha", "beta", "lam1", "r1", "d", "n2", "n1")), out)
+                      ("q", "alpha", "beta", "lam1", "r1", "d", "n2", "n1", "alpha_lo",
+                       "beta_lo", "r1_lo", "d_lo")), mc["scale_lo"],
+              np.ascontiguousarray(mc["wc"][s]), out)
     return out.reshape(p.shape[0], w.shape[1], len(bt.outputs), 4)
 
 

@@ -35,8 +35,63 @@ _BLOCK = 512
 
 
 @njit(cache=True, error_model="numpy")
-def modal_frf(w, p, q, alpha, beta, lam1, r1, d, n2b, n1b, out):  # pragma: no cover
+def _accumulate(w, bw, i0, m, b, p, q, alpha, beta, lam1, r1, d, n2b, n1b, B, acc_re, acc_im,
+                dr, di, dwr, dwi):  # pragma: no cover - compiled
+    """One frequency block of the section sum into acc (see :func:`modal_frf`)."""
+    nch = d.shape[1]
+    for c in range(nch):
+        dc = d[b, c]
+        o = c * B
+        for i in range(m):
+            acc_re[o + i] = dc
+            acc_im[o + i] = 0.0
+    for s in range(n2b[b]):
+        ps = p[b, s]
+        qs = q[b, s]
+        for i in range(m):
+            wi = w[bw, i0 + i]
+            x = ps - wi * wi
+            y = qs * wi
+            inv = 1.0 / (x * x + y * y)
+            xr = x * inv
+            xi = -y * inv
+            dr[i] = xr
+            di[i] = xi
+            dwr[i] = wi * xr
+            dwi[i] = wi * xi
+        for c in range(nch):
+            a = alpha[b, s, c]
+            bt = beta[b, s, c]
+            o = c * B
+            for i in range(m):
+                acc_re[o + i] += a * dr[i] - bt * dwi[i]
+                acc_im[o + i] += a * di[i] + bt * dwr[i]
+    for s in range(n1b[b]):
+        lm = lam1[b, s]
+        for i in range(m):
+            wi = w[bw, i0 + i]
+            inv = 1.0 / (lm * lm + wi * wi)
+            dr[i] = -lm * inv
+            di[i] = -wi * inv
+        for c in range(nch):
+            a = r1[b, s, c]
+            o = c * B
+            for i in range(m):
+                acc_re[o + i] += a * dr[i]
+                acc_im[o + i] += a * di[i]
+
+
+@njit(cache=True, error_model="numpy")
+def modal_frf(w, p, q, alpha, beta, lam1, r1, d, n2b, n1b, alpha_lo, beta_lo, r1_lo, d_lo,
+              scale_lo, wc, out):  # pragma: no cover - compiled
     """Pole-residue frequency response as second-order sections.
+
+    Two coefficient sets share the poles: the plain one, and a low-frequency
+    one used where ``|w| < wc[b]``; in the low set a channel with
+    ``scale_lo[c] = 1`` holds the *displacement* residues and its result is
+    multiplied by ``(jw)^2 = -w^2`` (an acceleration computed as the second
+    derivative of a displacement: exact at w = 0, free of the cancellation of
+    the acceleration's residues at low frequency).
 
     Parameters
     ----------
@@ -56,6 +111,12 @@ def modal_frf(w, p, q, alpha, beta, lam1, r1, d, n2b, n1b, out):  # pragma: no c
     n2b, n1b : int64[nb]
         Number of pole-pair and real-pole sections of each system (the
         arrays above are padded to the largest).
+    alpha_lo, beta_lo, r1_lo, d_lo : float64 arrays
+        The low-frequency coefficient set, shaped as ``alpha`` ... ``d``.
+    scale_lo : float64[nch]
+        1 for channels whose low set is a displacement (multiply by -w^2), else 0.
+    wc : float64[nb]
+        Crossover [rad/s]; 0 disables the low set.
     out : complex128[nb, nf, nch]
         Written in place.
     """
@@ -65,54 +126,36 @@ def modal_frf(w, p, q, alpha, beta, lam1, r1, d, n2b, n1b, out):  # pragma: no c
     B = _BLOCK
     acc_re = np.empty(nch * B)
     acc_im = np.empty(nch * B)
+    lo_re = np.empty(nch * B)
+    lo_im = np.empty(nch * B)
     dr = np.empty(B)
     di = np.empty(B)
     dwr = np.empty(B)
     dwi = np.empty(B)
     for b in range(nb):
         bw = b if w.shape[0] > 1 else 0
+        wcb = wc[b]
         for i0 in range(0, nf, B):
             m = min(B, nf - i0)
-            for c in range(nch):
-                dc = d[b, c]
-                o = c * B
-                for i in range(m):
-                    acc_re[o + i] = dc
-                    acc_im[o + i] = 0.0
-            for s in range(n2b[b]):
-                ps = p[b, s]
-                qs = q[b, s]
-                for i in range(m):
-                    wi = w[bw, i0 + i]
-                    x = ps - wi * wi
-                    y = qs * wi
-                    inv = 1.0 / (x * x + y * y)
-                    xr = x * inv
-                    xi = -y * inv
-                    dr[i] = xr
-                    di[i] = xi
-                    dwr[i] = wi * xr
-                    dwi[i] = wi * xi
+            n_lo = 0
+            for i in range(m):
+                if abs(w[bw, i0 + i]) < wcb:
+                    n_lo += 1
+            if n_lo < m:
+                _accumulate(w, bw, i0, m, b, p, q, alpha, beta, lam1, r1, d, n2b, n1b, B,
+                            acc_re, acc_im, dr, di, dwr, dwi)
+            if n_lo > 0:
+                _accumulate(w, bw, i0, m, b, p, q, alpha_lo, beta_lo, lam1, r1_lo, d_lo, n2b,
+                            n1b, B, lo_re, lo_im, dr, di, dwr, dwi)
                 for c in range(nch):
-                    a = alpha[b, s, c]
-                    bt = beta[b, s, c]
                     o = c * B
+                    sc = scale_lo[c]
                     for i in range(m):
-                        acc_re[o + i] += a * dr[i] - bt * dwi[i]
-                        acc_im[o + i] += a * di[i] + bt * dwr[i]
-            for s in range(n1b[b]):
-                lm = lam1[b, s]
-                for i in range(m):
-                    wi = w[bw, i0 + i]
-                    inv = 1.0 / (lm * lm + wi * wi)
-                    dr[i] = -lm * inv
-                    di[i] = -wi * inv
-                for c in range(nch):
-                    a = r1[b, s, c]
-                    o = c * B
-                    for i in range(m):
-                        acc_re[o + i] += a * dr[i]
-                        acc_im[o + i] += a * di[i]
+                        wi = w[bw, i0 + i]
+                        if abs(wi) < wcb:
+                            f = 1.0 - sc * (1.0 + wi * wi)
+                            acc_re[o + i] = f * lo_re[o + i]
+                            acc_im[o + i] = f * lo_im[o + i]
             for i in range(m):
                 for c in range(nch):
                     out[b, i0 + i, c] = complex(acc_re[c * B + i], acc_im[c * B + i])
