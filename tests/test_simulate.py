@@ -101,6 +101,7 @@ def test_contact_loss_rk4_agrees_with_adaptive(p):
     ad = simulate(nm, prof, duration=1.0, dt=1e-3, method="adaptive")
     rk = simulate(nm, prof, duration=1.0, dt=2.5e-5, save_dt=1e-3)
     assert not ad.contact.all() and ad.contact.any()
+    assert ad.meta["break_point_restarts"] > 10  # contact made and lost, stopped at each
     # at t = 0 the walls have just shifted left: only the front right wheel touches
     np.testing.assert_array_equal(ad.contact[0], [False, True, False, False])
     peak = np.max(np.abs(ad.y))

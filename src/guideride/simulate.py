@@ -272,7 +272,8 @@ class TimeHistory:
     contact : ndarray of bool, shape (R, 4[, N])
         Guidewheel touching its wall.
     meta : dict
-        model, dof, method, dt, V, ell, profile names.
+        model, dof, method, dt, V, ell, profile name, and for ``"adaptive"``
+        ``break_point_restarts`` (how often the integration stopped at a kink).
     """
 
     t: np.ndarray
@@ -584,13 +585,16 @@ def simulate(model, inputs, *, duration, dt=None, method: str = "rk4",
     x0a = _initial(pack, U_of, x0)
     if method == "rk4":
         X = _run_rk4(pack, U_of, x0a, t_uni, rec_idx, mem, profs, T)
+        restarts = None
     else:
-        X = _run_adaptive(pack, U_of, x0a, t_rec, mem, profs, T, rtol, atol, solver, max_events)
+        X, restarts = _run_adaptive(pack, U_of, x0a, t_rec, mem, profs, T, rtol, atol, solver,
+                                    max_events)
     th = _outputs(pack, mem, X, t_rec, U_of, outs)
     th.meta.update(model=mem[0].kind, dof=mem[0].n, method=method, dt=dt,
                    V=mem[0].V, ell=mem[0].ell, profile=profs[0].name, duration=T,
                    ensemble=ensemble, n_members=N,
-                   solver=solver if method == "adaptive" else "rk4")
+                   solver=solver if method == "adaptive" else "rk4",
+                   break_point_restarts=restarts)
     if not ensemble:
         th = TimeHistory(t=th.t, meta=th.meta,
                          **{k: (None if v is None else v[..., 0])
@@ -768,6 +772,7 @@ def _run_adaptive(pack, U_of, x0, t_rec, mem, profs, T, rtol, atol, solver, max_
     nx = 2 * n + nl
     N = x0.shape[1]
     X = np.empty((t_rec.size, nx, N))
+    restarts = 0
     for j in range(N):
         sub = _sub_pack(pack, j)
         jumps = _jumps(mem[j:j + 1], profs[j:j + 1], T)
@@ -836,7 +841,8 @@ def _run_adaptive(pack, U_of, x0, t_rec, mem, profs, T, rtol, atol, solver, max_
                     continue
                 y = np.asarray(sol.y, dtype=float).reshape(nx, -1)[:, -1].copy()
                 break
-    return X
+        restarts += nev
+    return X, restarts
 
 
 def _u_member(U_of, t, tb, j):
