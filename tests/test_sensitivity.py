@@ -257,3 +257,12 @@ def test_cli_sweep_json_unstable_is_null():
     d = json.loads(r.stdout)
     assert d["data_vars"]["rms_m_s2"]["data"][1] is None
     assert d["data_vars"]["stable"]["data"] == [1.0, 0.0]
+
+
+def test_custom_study_design():
+    s = table8_study(design={"K3": [50.0, 200.0, 400.0], "r": [0.05, 0.2]}, f_hz=F)
+    assert set(s.metrics["K3"]) >= {"case1", "case2", "case3", "effect"}
+    assert set(s.metrics["r"]) >= {"low", "high"}
+    assert sorted(s.rankings["db_change"]) == ["K3", "r"]
+    assert isinstance(s.explanation(), str)
+    s.to_dict()

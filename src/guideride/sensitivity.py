@@ -33,7 +33,9 @@ for ``rms_ratio`` the larger deviation factor ``max(ratio, 1/ratio)``
 (a halving and a doubling count alike), for ``db_change`` the larger mean
 change. Groups are ranked by effect, largest first. The rankings are
 computed every time, never written in; :meth:`SensitivityResult.comparison`
-sets them beside the report's conclusion and says where they disagree.
+sets them beside the report's conclusion and says where they disagree, and
+:meth:`SensitivityResult.explanation` says why, from the numbers (RMS
+changes, mean log-spectrum changes and where the body modes move).
 
 The general form, :func:`sweep`, takes any group of Table 3 or any
 dimensional parameter (:data:`guideride.parameters.VEHICLE_KEYS`), any lists
@@ -41,9 +43,11 @@ of values, a one-at-a-time (``"oat"``) or full-grid (``"grid"``) design and
 any analysis: ``"modes"``, ``"G"`` (|G| of eq. 46), ``"spectrum"`` (PSD, its
 normalised form, RMS and Wd-weighted RMS), ``"rms"`` or ``"rms_wd"``. It
 returns an :class:`xarray.Dataset` over the parameters (x frequency), which
-:func:`to_netcdf` saves. The frequency-domain numbers come from
-:mod:`guideride.frequency` and :mod:`guideride.spectra`; this module only
-organises the cases.
+:func:`to_netcdf` saves. The frequency-domain analyses run batched (up to
+:data:`BATCH` vehicles per call); an unstable case has no stationary response
+and gets NaN with ``stable = 0`` (a warning on stderr), not an abort. The
+frequency-domain numbers come from :mod:`guideride.frequency` and
+:mod:`guideride.spectra`; this module only organises the cases.
 """
 
 from __future__ import annotations
@@ -568,15 +572,15 @@ class SensitivityResult:
                 continue
             top3 = c["ranking"][:3]
             lines = [f"Under {metric} the computed ranking differs from the report's:"]
-            for g in [x for x in dominant if x not in top3] + [x for x in top3
-                                                                 if x not in dominant]:
+            for g in [x for x in dominant if x not in top3 and x in self.metrics] + [
+                    x for x in top3 if x not in dominant]:
                 m = self.metrics[g]
                 f0 = m["f_body_modes_nominal_hz"]
                 cases = "; ".join(
                     f"{lv} {m[lv]['value']:.4g}: RMS x{m[lv]['rms_ratio']:.3f}, "
                     f"{m[lv]['db_change']:.2f} dB, body modes "
                     f"{m[lv]['f_body_modes_hz'][0]:.2f}/{m[lv]['f_body_modes_hz'][1]:.2f} Hz"
-                    for lv in ("low", "high"))
+                    for lv in _levels(m))
                 lines.append(f"{g} (nominal body modes {f0[0]:.2f}/{f0[1]:.2f} Hz) {cases}.")
             lines.append("The RMS weighs the area under the spectrum over the band, where "
                          "rises and falls at different frequencies cancel; the dB metric "
@@ -592,6 +596,11 @@ class SensitivityResult:
                 "metrics": self.metrics, "rankings": self.rankings,
                 "comparison": self.comparison(),
                 "report_conclusion": report_values()["table8"]["conclusion"]}
+
+
+def _levels(entry: dict) -> list[str]:
+    """The case labels of one group's metrics entry (low/high, or case1, case2, ...)."""
+    return [k for k, v in entry.items() if isinstance(v, dict) and "value" in v]
 
 
 def _db_change(p_case: np.ndarray, p_nom: np.ndarray, mask: np.ndarray) -> float:
@@ -661,9 +670,11 @@ def table8_study(*, base: VehicleParameters | None = None, f_hz=None, roughness=
     for g in design:
         idx = [i for i in range(n) if par[i] == g]
         entry: dict = {"nominal": nominal_groups[g]}
+        vals = [float(ds["value"].values[i]) for i in idx]
+        straddle = len(vals) == 2 and min(vals) < nominal_groups[g] < max(vals)
         for j, i in enumerate(idx):
-            v = float(ds["value"].values[i])
-            lvl = ("low" if v < nominal_groups[g] else "high") if len(idx) == 2 else f"case{j}"
+            v = vals[j]
+            lvl = ("low" if v < nominal_groups[g] else "high") if straddle else f"case{j + 1}"
             levels.append(lvl)
             entry[lvl] = {"value": v, **{k: float(cols[k][i]) for k in cols}}
         cases = [entry[k] for k in entry if isinstance(entry[k], dict)]
@@ -689,7 +700,7 @@ def table8_study(*, base: VehicleParameters | None = None, f_hz=None, roughness=
     ds["f_body_modes_hz"] = (("case", "body_mode"), f12, {"units": "Hz",
                              "long_name": "undamped modes 1-2 (lateral, yaw)"})
     for g in metrics:
-        for lvl in ("low", "high"):
+        for lvl in _levels(metrics[g]):
             i = next(i for i in range(n) if par[i] == g and levels[i] == lvl)
             metrics[g][lvl]["f_body_modes_hz"] = [float(x) for x in f12[i]]
         metrics[g]["f_body_modes_nominal_hz"] = [float(x) for x in f12[0]]
