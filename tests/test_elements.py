@@ -14,6 +14,7 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from strategies import vehicles
 
 import guideride as gr
 from guideride import laws as L
@@ -278,3 +279,15 @@ def test_every_default_is_documented():
         for k in keys:
             assert f"{table}.{k}" in L.ASSUMPTIONS
             assert hasattr(L.DEFAULT_LAWS, table) and hasattr(getattr(L.DEFAULT_LAWS, table), k)
+
+
+@settings(max_examples=25, deadline=None)
+@given(p=vehicles(), dof=st.sampled_from([6, 4]))
+def test_nonlinear_model_linearizes_to_linear_for_any_vehicle(p, dof):
+    """For any vehicle, the default nonlinear laws have the linear slopes at the
+    straight-path equilibrium: the nonlinear model's linearisation is eq. (18)."""
+    a = L.nonlinear_model(p, dof).linearize()
+    b = gr.linearize(p, dof)
+    for name in ("C", "K", "G"):
+        B = getattr(b, name)
+        np.testing.assert_allclose(getattr(a, name), B, rtol=0, atol=1e-10 * np.abs(B).max())
