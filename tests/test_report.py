@@ -22,7 +22,7 @@ from guideride import report
 from guideride.report import ReproduceError, reproduce
 
 CLI = [sys.executable, "-c", "import sys; from guideride.cli import main; sys.exit(main())"]
-FIGURES = list(range(5, 20))
+FIGURES = list(range(2, 20))  # 5-19 as the report; 2-4 as assumed laws
 TABLES = list(range(1, 9))
 
 

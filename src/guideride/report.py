@@ -1,5 +1,10 @@
 """Reproduce the report: every table (1-8) and figure (5-19) from the public API.
 
+Figures 2-4 (the nonlinear spring laws, drawn in the report without numbers)
+are added as the package *assumes* them, labelled so; numbers printed in the
+text (mode frequencies, the delay, the roughness constants) get a table of
+their own.
+
 :func:`reproduce` writes one directory::
 
     DIR/index.html      one self-contained page (figures embedded as PNG)
@@ -147,7 +152,7 @@ def _new_fig(w=7.0, h=4.2):
     from matplotlib.figure import Figure as MplFigure
 
     fig = MplFigure(figsize=(w, h))  # fixed margins: constrained layout is slow
-    fig.subplots_adjust(left=0.11, right=0.975, bottom=0.12, top=0.92)
+    fig.subplots_adjust(left=0.13, right=0.975, bottom=0.12, top=0.92)
     return fig, fig.add_subplot(1, 1, 1)
 
 
@@ -435,6 +440,47 @@ def _g_sidewall(model, f):
 
     r = sidewall_response(model, f, ell=model.ell, walls="one")
     return np.asarray(r.H).reshape(len(f), -1)[:, 0]
+
+
+_LBF = 4.4482216152605  # [N]
+
+#: The assumed laws drawn in place of Figures 2-4: key, figure, title, range [in].
+_LAW_FIGURES = (("k1", 2, "Guidewheel spring K1", 1.5), ("k2", 3, "Guidebar stops K2", 3.0),
+                ("k4", 4, "Funk spring K4", 0.5))
+
+
+def law_figure(p: VehicleParameters, s: Settings, key: str) -> tuple[Figure, dict]:
+    """Figures 2-4 as the package *assumes* them: the report prints no break points."""
+    from .laws import ASSUMPTIONS, nonlinear_laws
+
+    _, number, title, span = next(x for x in _LAW_FIGURES if x[0] == key)
+    law = nonlinear_laws(p)[key]
+    x_in = np.linspace(-span, span, 601)
+    F = np.asarray(law.force(x_in * _IN), dtype=float) / _LBF
+    lin = float(getattr(p, key)) * x_in * _IN / _LBF
+    fig, ax = _new_fig()
+    ax.plot(x_in, F, label="default law (assumed)")
+    ax.plot(x_in, lin, ":", color="0.4", label=f"linear law, slope {key} (eq. 17)")
+    arg = {"k1": "u - x_f (guidewheel spring argument)",
+           "k2": "x_f - x_m - d1 psi (guidebar to body)",
+           "k4": "r2 (theta_f + theta_r) (funk spring argument)"}[key]
+    ax.set_xlabel(f"{arg} [in]")
+    ax.set_ylabel(f"{key.upper()}[s] [lbf]")
+    ax.set_title(f"Figure {number} (assumed). {title}: the package's default law",
+                 fontsize="medium")
+    ax.grid(True, lw=0.3)
+    ax.legend(fontsize="small")
+    table = {"k1": "guidewheel", "k2": "guidebar_stop", "k4": "funk_spring"}[key]
+    notes = ["The report draws this law without break points; this is the package's "
+             "documented assumption, not the report's curve. Set it in the parameter file "
+             f"table [{table}]."]
+    notes += [f"{k}: {v}" for k, v in ASSUMPTIONS.items() if k.startswith(table + ".")]
+    return Figure(number, f"{title} (assumed law)",
+                  f"Force-deflection law of {title} as assumed by the package (the report's "
+                  f"Figure {number} prints no numbers).", _fig_png(fig, s.dpi),
+                  f"figure{number:02d}.csv", notes, ["figures-2-4"]), {
+        "columns": ["s_in", "force_lbf", "linear_force_lbf"],
+        "rows": np.column_stack([x_in, F, lin])}
 
 
 def figure5(p: VehicleParameters, s: Settings) -> tuple[Figure, dict]:
@@ -905,7 +951,8 @@ def reproduce(out_dir, *, fast: bool = False, measured=None,
         say("numbers in the text")
         tables.append(_part("numbers in the text", text_values, p))
         figures: list[tuple[Figure, dict]] = []
-        jobs = [(5, lambda: figure5(p, s)), (6, lambda: figure6(p, s))]
+        jobs = [(n, lambda k=k: law_figure(p, s, k)) for k, n, _, _ in _LAW_FIGURES]
+        jobs += [(5, lambda: figure5(p, s)), (6, lambda: figure6(p, s))]
         for num, dof, ell_in in ((7, 6, 0), (8, 6, 48), (9, 4, 0), (10, 4, 48)):
             jobs.append((num, lambda n=num, d=dof, e=ell_in: _sidewall_figure(n, p, s, d, e)))
         jobs.append((11, lambda: _spectrum_figure(11, p, s, "airtrans-fig11", meas)))
