@@ -113,9 +113,11 @@ def _metric_band(text):
 @cli.command("sensitivity")
 @shared
 @click.option("--vary", "vary", multiple=True,
-              help="NAME=V1,V2,... a group of Table 3 (K4, r, n, B_w, C, C_t, V, ...) or a "
-                   "vehicle parameter (values SI or with units). Repeatable. Without it: "
-                   "the report's Table 8 study.")
+              help="NAME=V1,V2,... a group of Table 3 (K4, r, n, B_w, C, C_t, V_bar, ...; "
+                   "the suffix _bar names the group where a parameter shares its symbol: V "
+                   "is the speed, V_bar the velocity ratio) or a vehicle parameter (values SI "
+                   "or with units, e.g. 'k1=300 lbf/in,500 lbf/in'). Repeatable. Without "
+                   "it: the report's Table 8 study.")
 @click.option("--design", type=click.Choice(["oat", "grid"]), default="oat",
               show_default=True, help="One at a time or the full grid.")
 @click.option("--analysis", type=click.Choice(["modes", "G", "spectrum", "rms", "rms_wd"]),
