@@ -33,6 +33,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 import numpy as np
 
@@ -247,6 +248,13 @@ def _nice_step(h: float) -> float:
 
 # ----------------------------------------------------------------------
 # result
+class Peak(NamedTuple):
+    """The largest-magnitude acceleration of a run: ``value`` [m/s^2] at ``time`` [s]."""
+
+    value: float
+    time: float
+
+
 @dataclass
 class TimeHistory:
     """A simulated time history (from :func:`simulate`).
@@ -316,11 +324,12 @@ class TimeHistory:
                 "guidewheel_force": self.guidewheel_force, "deflection": self.deflection,
                 "contact": self.contact}
 
-    def peak(self) -> tuple[float, float]:
-        """The value of largest magnitude of ``y`` [m/s^2] and its time [s] (single run)."""
+    def peak(self) -> Peak:
+        """The value of largest magnitude of ``y`` [m/s^2] and its time [s]:
+        ``Peak(value, time)`` (member 0 of an ensemble)."""
         y = self.member(0).y if self.ensemble else self.y
         i = int(np.argmax(np.abs(y)))
-        return float(y[i]), float(self.t[i])
+        return Peak(float(y[i]), float(self.t[i]))
 
     # -- exports -------------------------------------------------------
     def columns(self) -> tuple[list[str], np.ndarray]:
