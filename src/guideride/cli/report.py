@@ -182,6 +182,8 @@ def sensitivity_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file
                            f"{lo['db_change']:7.2f} {hi['db_change']:7.2f}")
             for metric, c in comp.items():
                 click.echo(f"{metric}: {' > '.join(c['ranking'])}  -- {c['statement']}")
+            click.echo("")
+            click.echo(res.explanation())
         return
     params = _parse_vary(vary)
     ds = sweep(params, base=p, design=design, analysis=analysis, f_hz=f, roughness=rough,
