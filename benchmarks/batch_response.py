@@ -13,7 +13,8 @@
 Vehicles: every airtrans parameter scaled by a random factor (seeded), as in
 ``tests/test_frequency.py``. Single thread, best of 3 (ours). Error: per
 vehicle and channel, max_f |H - H_ref| / max_f |H_ref| against the direct solve
-(on the subset), worst case printed. The last line printed is one JSON object.
+(on the subset), worst case printed. Wall-clock ratios, with CPU-time ones beside
+them (steadier on a shared machine). The last line printed is one JSON object.
 """
 
 import os
@@ -53,12 +54,19 @@ def random_vehicles(n, seed=1976):
 
 
 def best_of(fn, n=3):
-    best, out = np.inf, None
+    """Best wall-clock time of n runs (and, in CPU_TIMES, the best process
+    CPU time, which a machine shared with other jobs inflates less)."""
+    best, best_cpu, out = np.inf, np.inf, None
     for _ in range(n):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         out = fn()
         best = min(best, time.perf_counter() - t0)
+        best_cpu = min(best_cpu, time.process_time() - c0)
+    CPU_TIMES.append(best_cpu)
     return best, out
+
+
+CPU_TIMES: list[float] = []
 
 
 def rel_error(H, Href):
@@ -80,6 +88,7 @@ def main():
     print(f"{N_VEH} random vehicles x {N_FREQ} frequencies, single thread; building the "
           f"LinearModels took {t_build:.2f} s (not counted below)")
 
+    CPU_TIMES.clear()
     t_ours, r = best_of(lambda: gr.frequency_response(models, f))
     n_direct_fallback = sum(m == "direct" for m in r.methods)
     t_dsub, rd = best_of(lambda: gr.frequency_response(models[:N_DIRECT], f, method="direct"), 1)
@@ -92,6 +101,7 @@ def main():
 
     t_csub, _ = best_of(pyctrl, 1)
     t_control = t_csub * N_VEH / N_CONTROL
+    c_ours, c_dsub, c_csub = CPU_TIMES
     stable = sum(m.is_stable() for m in models[:N_DIRECT])
     print(f"ours (auto, one batch): {t_ours:7.3f} s  ({t_ours / (N_VEH * N_FREQ) * 1e9:.1f} ns "
           f"per vehicle-frequency; {n_direct_fallback} vehicles fell back to the direct solve)")
@@ -99,13 +109,16 @@ def main():
           f"ratio {t_direct / t_ours:6.1f}x")
     print(f"python-control loop: {t_control:9.1f} s (timed on {N_CONTROL}, scaled), "
           f"ratio {t_control / t_ours:6.1f}x")
+    print(f"CPU time: ours {c_ours:.3f} s; ratios vs direct "
+          f"{c_dsub * N_VEH / N_DIRECT / c_ours:.1f}x, vs python-control "
+          f"{c_csub * N_VEH / N_CONTROL / c_ours:.1f}x")
     print(f"max rel. error vs direct (first {N_DIRECT} vehicles, {stable} of them stable): "
           f"{err:.2e}")
     print(json.dumps({"n_vehicles": N_VEH, "n_freq": N_FREQ, "seconds": t_ours,
                       "ratio_vs_direct": t_direct / t_ours,
                       "ratio_vs_python_control_loop": t_control / t_ours,
                       "max_rel_error": err, "n_fallback": int(n_direct_fallback),
-                      "build_models_seconds": t_build}))
+                      "cpu_seconds": c_ours, "build_models_seconds": t_build}))
 
 
 if __name__ == "__main__":

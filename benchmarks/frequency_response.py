@@ -11,7 +11,9 @@ N = 1e3, 1e4, 1e5 log-spaced frequencies over 0.01-100 Hz. Single thread
 (BLAS and numba thread counts 1), best of 5, all in this one run. Error, per
 input-output channel: max_f |H - H_ref| / max_f |H_ref| against the direct
 second-order solve ``(K - w^2 M + jwC) z = G u``; the worst channel is printed.
-The last line printed is one JSON object.
+The ratios are wall-clock; the CPU-time ratios are printed beside them (on a
+machine shared with other jobs they are the steadier figure). The last line
+printed is one JSON object.
 """
 
 import os
@@ -34,12 +36,19 @@ REPEAT = 5
 
 
 def best_of(fn, n=REPEAT):
-    best, out = np.inf, None
+    """Best wall-clock time of n runs (and, in CPU_TIMES, the best process
+    CPU time, which a machine shared with other jobs inflates less)."""
+    best, best_cpu, out = np.inf, np.inf, None
     for _ in range(n):
-        t0 = time.perf_counter()
+        t0, c0 = time.perf_counter(), time.process_time()
         out = fn()
         best = min(best, time.perf_counter() - t0)
+        best_cpu = min(best_cpu, time.process_time() - c0)
+    CPU_TIMES.append(best_cpu)
     return best, out
+
+
+CPU_TIMES: list[float] = []
 
 
 def rel_error(H, Href):
@@ -85,10 +94,12 @@ def main():
         f = np.geomspace(0.01, 100.0, n)
         w = 2 * np.pi * f
         ref = gr.frequency_response(model, f, method="direct").H[:, 0, :]
+        CPU_TIMES.clear()
         t_ours, H = best_of(lambda f=f: ours(f))
         t_kern, Hk = best_of(lambda w=w: kernel(w))
         t_pc, Hpc = best_of(lambda w=w: pyctrl(w))
         t_tf, Htf = best_of(lambda w=w: scipy_tf(w))
+        c_ours, _, c_pc, c_tf = CPU_TIMES
         e_ours, e_kern = rel_error(H, ref), rel_error(Hk, ref)
         e_pc, e_tf = rel_error(Hpc, ref), rel_error(Htf, ref)
         print(f"N = {n:>6}: ours {t_ours * 1e3:9.3f} ms ({t_ours / n * 1e9:7.1f} ns/freq; "
@@ -98,6 +109,8 @@ def main():
               f"ratio {t_pc / t_ours:8.1f}x, error {e_pc:.2e}")
         print(f"           scipy ss2tf+freqs {t_tf * 1e3:9.1f} ms, ratio {t_tf / t_ours:8.1f}x, "
               f"error {e_tf:.2e}")
+        print(f"           (CPU-time ratios: python-control {c_pc / c_ours:.1f}x, scipy tf "
+              f"{c_tf / c_ours:.1f}x)")
         res["n_freq"].append(n)
         res["ratio_vs_python_control"].append(round(t_pc / t_ours, 2))
         res["max_rel_error"].append(e_ours)

@@ -31,7 +31,7 @@ from __future__ import annotations
 import numpy as np
 from numba import njit
 
-_BLOCK = 512
+_BLOCK = 128
 
 
 @njit(cache=True, error_model="numpy")
