@@ -234,6 +234,9 @@ def test_sidewall_uses_guidewheel_spacing_delay(air, m6):
     two = sidewall_response(m6, f, walls="two")
     assert two.inputs == ("wall_left", "wall_right")
     np.testing.assert_allclose(two.H[..., 1], two.H[..., 0], rtol=1e-13)  # left-right symmetric
+    np.testing.assert_array_equal(sw.H2, two.H)
+    np.testing.assert_allclose(sw.G_right[:, 0], H[:, 1] + H[:, 3] * np.exp(-2j * np.pi * f * tau),
+                               rtol=1e-14)
 
 
 @pytest.mark.parametrize("dof", [6, 4])

@@ -562,6 +562,8 @@ class SidewallResponse(FrequencyResponse):
     G : ndarray, complex, shape (*batch, nf, n_out)
         The one-wall response of eq. (46), ``G1 + G3 exp(-j w tau)`` (left
         wall; for a left-right symmetric vehicle the right wall is the same).
+    G_right : ndarray, complex, shape (*batch, nf, n_out)
+        ``G2 + G4 exp(-j w tau)``, the right wall's (eq. 45).
     tau : ndarray
         Guidewheel delay ``2 d1 / V`` per vehicle [s].
     walls : {"one", "two"}
@@ -572,10 +574,17 @@ class SidewallResponse(FrequencyResponse):
     """
 
     G: np.ndarray = field(default=None, repr=False)
+    G_right: np.ndarray = field(default=None, repr=False)
     tau: np.ndarray = field(default=None)
     walls: str = "one"
     variant: str = "report"
     components: FrequencyResponse | None = field(default=None, repr=False)
+
+    @property
+    def H2(self) -> np.ndarray:
+        """The two-wall, 2-input response ``(G, G_right)`` (eq. 45), shape
+        (*batch, nf, n_out, 2), whatever ``walls`` was."""
+        return np.stack([self.G, self.G_right], axis=-1)
 
     def plot(self, ax=None, **kwargs):
         """|G| against frequency, log-log.
@@ -740,12 +749,12 @@ def sidewall_response(model, f_hz, *, ell: float | None = None, walls: str = "on
     else:
         H = np.stack([GL, GR], axis=-1)
         inputs = ("wall_left", "wall_right")
-    for a in (H, GL, tau):
+    for a in (H, GL, GR, tau):
         a.setflags(write=False)
     r = SidewallResponse(
         f_hz=comp.f_hz, H=H, outputs=comp.outputs, inputs=inputs, units=comp.units,
         method=comp.method, methods=comp.methods, diagnostics=comp.diagnostics,
-        batch_shape=comp.batch_shape, G=GL, tau=tau, walls=walls,
+        batch_shape=comp.batch_shape, G=GL, G_right=GR, tau=tau, walls=walls,
         variant=variant, components=comp)
     object.__setattr__(r, "_models", comp._models)
     return r
