@@ -58,6 +58,7 @@ def test_files_present(fast_report):
         t = json.loads((out / "data" / f"table{n}.json").read_text())
         assert t["number"] == n and t["rows"]
     assert (out / "data" / "sensitivity.nc").is_file()
+    assert (out / "data" / "sensitivity_omega28.nc").is_file()
     # nothing left over from the build
     assert not [p for p in out.parent.iterdir() if p.name.startswith(".report")]
     assert (out / "data" / "figure12_measured.csv").is_file()
@@ -155,7 +156,10 @@ def test_figure6_g3_equals_g1_at_centre(fast_report):
 
 def test_sensitivity_in_results(fast_report):
     out, _ = fast_report
-    s = json.loads((out / "results.json").read_text())["sensitivity"]
+    r = json.loads((out / "results.json").read_text())
+    s = r["sensitivity"]
+    assert sorted(r["sensitivity_omega28"]["rankings"]["rms_ratio"]) == sorted(
+        s["rankings"]["rms_ratio"])
     assert set(s["rankings"]) >= {"rms_ratio", "db_change", "rms_ratio_normalized"}
     for metric in ("rms_ratio", "db_change"):
         assert sorted(s["rankings"][metric]) == sorted(["K4", "r", "n", "B_w", "C", "C_t",

@@ -740,8 +740,7 @@ def _figure_html(fg: Figure) -> str:
     return "\n".join(parts)
 
 
-def _sensitivity_html(study) -> str:
-    comp = study.comparison()
+def _sensitivity_html(study, study28=None) -> str:
     concl = report_values()["table8"]["conclusion"]
     names = {"rms_ratio": "RMS ratio, fixed A (deviation factor)",
              "rms_ratio_normalized": "RMS ratio, normalised P_y/(A V) (deviation factor)",
@@ -749,29 +748,52 @@ def _sensitivity_html(study) -> str:
              "db_change_fixed_A": "mean |change| of log spectrum, fixed A [dB]"}
     out = ['<h2 id="sensitivity">Sensitivity rankings (computed)</h2>',
            f'<p>The report concludes: <em>{html.escape(concl["text"])}</em></p>',
-           "<table><tr><th>metric</th><th>ranking (largest effect first)</th>"
+           "<p>The study as the report set it up: input A V/f<sup>2</sup> (eq. 49), vehicle "
+           "centre, 6-DOF, metrics over 0.5-8 Hz. The two headline metrics are the RMS "
+           "ratio at fixed A and the mean |change| of the log spectrum.</p>",
+           "<table><tr><th>input</th><th>metric</th><th>ranking (largest effect first)</th>"
            "<th>effects</th><th>against the report</th></tr>"]
-    for m, c in comp.items():
+    rows = [("A V/f^2 (report)", m, c) for m, c in study.comparison().items()]
+    if study28 is not None:
+        c28 = study28.comparison()
+        rows += [("K V^1.8/f^2.8 (eq. 52)", m, c28[m]) for m in ("rms_ratio", "db_change")]
+    for inp, m, c in rows:
         eff = ", ".join(f"{g}: {c['effects'][g]:.3g}" for g in c["ranking"])
         cls = "ok" if c["top3_matches_report"] else "bad"
-        out.append(f'<tr><td class="t">{html.escape(names.get(m, m))}</td>'
+        label = names.get(m, m).replace("fixed A", "fixed K") if "2.8" in inp else \
+            names.get(m, m)
+        out.append(f'<tr><td class="t">{html.escape(inp)}</td>'
+                   f'<td class="t">{html.escape(label)}</td>'
                    f'<td class="t">{" &gt; ".join(c["ranking"])}</td>'
                    f'<td class="t">{html.escape(eff)}</td>'
                    f'<td class="t {cls}">{html.escape(c["statement"])}</td></tr>')
     out.append("</table>")
-    out.append(f'<p class="note">{html.escape(_sensitivity_explanation(study))}</p>')
+    out.append(f'<p class="note">{html.escape(_sensitivity_explanation(study, study28))}</p>')
     return "\n".join(out)
 
 
-def _sensitivity_explanation(study) -> str:
+def _sensitivity_explanation(study, study28=None) -> str:
     """Why a metric may disagree with the report (computed, not written in)."""
     factors = ", ".join(
         f"{g} x{m['low']['value'] / m['nominal']:.2f}/x{m['high']['value'] / m['nominal']:.2f}"
         for g, m in study.metrics.items())
-    return ("Each group's effect is the larger of its low and high cases. Table 8's "
+    text = ("Each group's effect is the larger of its low and high cases. Table 8's "
             f"perturbations (low/high against nominal: {factors}) are not of equal size, "
             "so a ranking compares the report's chosen cases, not per-unit sensitivities. "
             + study.explanation())
+    if study28 is not None:
+        c = study.comparison()["rms_ratio"]
+        c28 = study28.comparison()["rms_ratio"]
+        if c["top3_matches_report"] != c28["top3_matches_report"]:
+            text += (" The RMS ranking depends on the input spectrum: with the "
+                     "K V^1.8/f^2.8 roughness (eqs. 51-52, the form the report calls more "
+                     "accurate for AIRTRANS), which weighs low frequencies more, it is "
+                     f"{' > '.join(c28['ranking'])} ({c28['statement'].split(':')[0]} with "
+                     "the report).")
+        else:
+            text += (" With the K V^1.8/f^2.8 roughness (eqs. 51-52) the RMS ranking is "
+                     f"{' > '.join(c28['ranking'])}.")
+    return text
 
 
 def _index_html(tables, figures, study, summary, notes) -> str:
@@ -800,7 +822,7 @@ def _index_html(tables, figures, study, summary, notes) -> str:
     for item in summary["unexplained_cells"]:
         body.append(f"<li class='bad'>Not explained: {html.escape(item)}</li>")
     body.append("</ul>")
-    body.append(_sensitivity_html(study))
+    body.append(_sensitivity_html(*study))
     body.append("<h2>Tables</h2>")
     body += [_table_html(t) for t in tables]
     body.append("<h2>Figures</h2>")
@@ -948,6 +970,10 @@ def reproduce(out_dir, *, fast: bool = False, measured=None,
         study = _part("sensitivity study", table8_study, base=p, f_hz=s.frequencies(),
                       progress=False)
         tables.append(_part("Table 8", table8, study))
+        say("sensitivity study with the omega^2.8 roughness (eq. 51)")
+        study28 = _part("sensitivity study (omega2.8)", table8_study, base=p,
+                        f_hz=s.frequencies(), roughness="airtrans-800ft", progress=False)
+        study.dataset.attrs["companion"] = "data/sensitivity_omega28.nc"
         say("numbers in the text")
         tables.append(_part("numbers in the text", text_values, p))
         figures: list[tuple[Figure, dict]] = []
@@ -977,6 +1003,7 @@ def reproduce(out_dir, *, fast: bool = False, measured=None,
                            ["f_hz", "psd_normalized"], np.column_stack([m["f_hz"],
                                                                         m["psd_normalized"]]))
         to_netcdf(study.dataset, tmp / "data" / "sensitivity.nc")
+        to_netcdf(study28.dataset, tmp / "data" / "sensitivity_omega28.nc")
         compared, explained, unexplained = _count(tables)
         from . import __version__
 
@@ -1000,14 +1027,16 @@ def reproduce(out_dir, *, fast: bool = False, measured=None,
                                                "data": f"data/{f.data_file}",
                                                "notes": f.notes, "errata": f.errata}
                                for f in figs},
-                   "sensitivity": study.to_dict(), "notes": notes,
+                   "sensitivity": study.to_dict(),
+                   "sensitivity_omega28": study28.to_dict(), "notes": notes,
                    "errata": report_values()["errata"],
                    "settings": {"fast": s.fast, "n_freq": s.n_freq, "f_min_hz": s.f_min,
                                 "f_max_hz": s.f_max, "sim_duration_s": s.sim_duration}}
         (tmp / "results.json").write_text(
             json.dumps(_clean_nan(results), indent=1, default=_json_default),
             encoding="utf-8")
-        (tmp / "index.html").write_text(_index_html(tables, figs, study, summary, notes),
+        (tmp / "index.html").write_text(_index_html(tables, figs, (study, study28), summary,
+                                                    notes),
                                         encoding="utf-8")
         _swap_into_place(tmp, out_dir)
         done = True
