@@ -336,3 +336,33 @@ def test_band_errors_and_units():
     with pytest.raises(UnitError, match="angular"):
         log_band("1 rad/s", 10, 5)
     np.testing.assert_allclose(log_band("0.1 Hz", "1 kHz", 3), [0.1, 10, 1000])
+
+
+# -- properties over the shared random-vehicle strategies (tests/strategies.py) --
+from strategies import symmetric_vehicles  # noqa: E402
+from strategies import vehicles as shared_vehicles  # noqa: E402
+
+
+@settings(max_examples=25, deadline=None)
+@given(p=shared_vehicles(), dof=st.sampled_from([6, 4]))
+def test_shared_random_vehicles_modal_meets_accuracy(p, dof):
+    m = gr.linearize(p, dof)
+    f = np.geomspace(0.01, 100, 400)
+    outs = ("acceleration", "x_m", "deflection_r")
+    auto = frequency_response(m, f, outputs=outs)
+    ref = frequency_response(m, f, outputs=outs, method="direct")
+    assert rel_err(auto.H, ref.H) <= TOL
+
+
+@settings(max_examples=25, deadline=None)
+@given(p=symmetric_vehicles(), dof=st.sampled_from([6, 4]))
+def test_symmetric_vehicles_have_exact_delay_zeros(p, dof):
+    # ERRATA: for m_f = m_r, n_f = n_r (and r1 = r2) antisymmetric inputs do not
+    # move the body centre, so G3 = +G1 at ell = 0 and G = G1 (1 + exp(-j w tau))
+    m = gr.linearize(p, dof, ell=0.0)
+    f = np.geomspace(0.05, 50, 400)
+    H = frequency_response(m, f, method="direct").H[:, 0, :]
+    assert np.abs(H[:, 2] - H[:, 0]).max() <= 1e-10 * np.abs(H[:, 0]).max()
+    fk = (np.arange(0, 10) + 0.5) / p.tau
+    G = sidewall_response(m, fk, method="direct").G[:, 0]
+    assert np.abs(G).max() <= 1e-10 * np.abs(sidewall_response(m, f).G).max()

@@ -198,3 +198,29 @@ def test_bad_inputs(m6):
     table = roughness_from_table([0.01, 100.0], [1e-6, 1e-9])
     with pytest.raises(ParameterError, match="only for the power-law"):
         acceleration_spectrum(m6, table, log_band(1, 10, 100)).normalized()
+
+
+# -- properties over the shared random-vehicle strategies (tests/strategies.py) --
+from hypothesis import assume, given, settings  # noqa: E402
+from hypothesis import strategies as st  # noqa: E402
+from strategies import vehicles  # noqa: E402
+
+
+@settings(max_examples=20, deadline=None)
+@given(p=vehicles(), gamma=st.floats(-1.0, 1.0), scale=st.floats(0.1, 10.0))
+def test_spectrum_properties_any_stable_vehicle(p, gamma, scale):
+    m = gr.linearize(p, 6)
+    assume(m.is_stable())
+    f = log_band(0.2, 30, 300)
+    r = omega28(3e-7)
+    one = acceleration_spectrum(m, r, f).psd
+    assert np.all(one >= 0)
+    # linear in the roughness constant
+    np.testing.assert_allclose(acceleration_spectrum(m, omega28(3e-7 * scale), f).psd,
+                               scale * one, rtol=1e-12)
+    # eq. (47) is affine in the coherence: P(g) = (1 - g)/2 P(-1) + (1 + g)/2 P(+1)
+    lo, hi = (acceleration_spectrum(m, r, f, walls="two", coherence=c).psd for c in (-1, 1))
+    mid = acceleration_spectrum(m, r, f, walls="two", coherence=gamma).psd
+    np.testing.assert_allclose(mid, (1 - gamma) / 2 * lo + (1 + gamma) / 2 * hi, rtol=1e-9,
+                               atol=1e-12 * hi.max())
+    assert np.all(lo >= 0) and np.all(mid >= 0)
