@@ -45,6 +45,9 @@ def reproduce_cmd(out_dir, fast, measured_file, calibrate_at, params_file, prese
             meas = load_measured(measured_file)
         except GuiderideError as exc:
             raise BadInput(str(exc)) from None
+        if calibrate_at is not None and not meas.f_hz[0] <= calibrate_at <= meas.f_hz[-1]:
+            raise BadInput(f"--calibrate-at {calibrate_at:g} Hz lies outside the measured "
+                           f"spectrum ({meas.f_hz[0]:g}-{meas.f_hz[-1]:g} Hz)")
     try:
         res = reproduce(out_dir, fast=fast, measured=meas, calibrate_at_hz=calibrate_at,
                         params=p, progress=not quiet)
