@@ -184,7 +184,10 @@ def second_order_frf(w, M, C, K, G, Pz, Pv, Pa, Pu, out):  # pragma: no cover - 
     nin = G.shape[2]
     nout = Pz.shape[1]
     nf = w.shape[1]
-    Z = np.empty((n, n + nin), dtype=np.complex128)
+    nc = n + nin
+    # augmented matrix [K - w^2 M + j w C | G] in real and imaginary parts
+    Zr = np.empty((n, nc))
+    Zi = np.empty((n, nc))
     for b in range(nb):
         bw = b if w.shape[0] > 1 else 0
         for i in range(nf):
@@ -192,42 +195,66 @@ def second_order_frf(w, M, C, K, G, Pz, Pv, Pa, Pu, out):  # pragma: no cover - 
             w2 = wi * wi
             for r in range(n):
                 for c in range(n):
-                    Z[r, c] = complex(K[b, r, c] - w2 * M[b, r, c], wi * C[b, r, c])
+                    Zr[r, c] = K[b, r, c] - w2 * M[b, r, c]
+                    Zi[r, c] = wi * C[b, r, c]
                 for c in range(nin):
-                    Z[r, n + c] = G[b, r, c]
-            # Gaussian elimination with partial pivoting
+                    Zr[r, n + c] = G[b, r, c]
+                    Zi[r, n + c] = 0.0
+            # Gaussian elimination with partial pivoting (pivot on |re| + |im|)
             for k in range(n):
                 piv = k
-                big = abs(Z[k, k])
+                big = abs(Zr[k, k]) + abs(Zi[k, k])
                 for r in range(k + 1, n):
-                    a = abs(Z[r, k])
+                    a = abs(Zr[r, k]) + abs(Zi[r, k])
                     if a > big:
                         big = a
                         piv = r
                 if piv != k:
-                    for c in range(k, n + nin):
-                        t = Z[k, c]
-                        Z[k, c] = Z[piv, c]
-                        Z[piv, c] = t
-                inv = 1.0 / Z[k, k]
+                    for c in range(k, nc):
+                        t = Zr[k, c]
+                        Zr[k, c] = Zr[piv, c]
+                        Zr[piv, c] = t
+                        t = Zi[k, c]
+                        Zi[k, c] = Zi[piv, c]
+                        Zi[piv, c] = t
+                pr = Zr[k, k]
+                pim = Zi[k, k]
+                den = pr * pr + pim * pim
+                ir = pr / den
+                ii = -pim / den
                 for r in range(k + 1, n):
-                    f = Z[r, k] * inv
-                    if f != 0:
-                        for c in range(k + 1, n + nin):
-                            Z[r, c] -= f * Z[k, c]
+                    fr_ = Zr[r, k] * ir - Zi[r, k] * ii
+                    fi_ = Zr[r, k] * ii + Zi[r, k] * ir
+                    if fr_ != 0.0 or fi_ != 0.0:
+                        for c in range(k + 1, nc):
+                            zr = Zr[k, c]
+                            zi = Zi[k, c]
+                            Zr[r, c] -= fr_ * zr - fi_ * zi
+                            Zi[r, c] -= fr_ * zi + fi_ * zr
+            # back substitution, solution in the last nin columns
             for c in range(nin):
                 for k in range(n - 1, -1, -1):
-                    acc = Z[k, n + c]
+                    ar = Zr[k, n + c]
+                    ai = Zi[k, n + c]
                     for j in range(k + 1, n):
-                        acc -= Z[k, j] * Z[j, n + c]
-                    Z[k, n + c] = acc / Z[k, k]
+                        ar -= Zr[k, j] * Zr[j, n + c] - Zi[k, j] * Zi[j, n + c]
+                        ai -= Zr[k, j] * Zi[j, n + c] + Zi[k, j] * Zr[j, n + c]
+                    pr = Zr[k, k]
+                    pim = Zi[k, k]
+                    den = pr * pr + pim * pim
+                    Zr[k, n + c] = (ar * pr + ai * pim) / den
+                    Zi[k, n + c] = (ai * pr - ar * pim) / den
+            # y = (p_z + j w p_v - w^2 p_a) z + p_u
             for o in range(nout):
                 for c in range(nin):
-                    acc = complex(Pu[b, o, c], 0.0)
+                    yr = Pu[b, o, c]
+                    yi = 0.0
                     for k in range(n):
-                        coef = complex(Pz[b, o, k] - w2 * Pa[b, o, k], wi * Pv[b, o, k])
-                        acc += coef * Z[k, n + c]
-                    out[b, i, o, c] = acc
+                        cr = Pz[b, o, k] - w2 * Pa[b, o, k]
+                        ci = wi * Pv[b, o, k]
+                        yr += cr * Zr[k, n + c] - ci * Zi[k, n + c]
+                        yi += cr * Zi[k, n + c] + ci * Zr[k, n + c]
+                    out[b, i, o, c] = complex(yr, yi)
 
 
 @njit(cache=True, error_model="numpy")
