@@ -13,6 +13,7 @@ import pytest
 from click.testing import CliRunner
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from strategies import symmetric_vehicles
 
 import guideride as gr
 from guideride.cli import cli
@@ -266,3 +267,14 @@ def test_custom_study_design():
     assert sorted(s.rankings["db_change"]) == ["K3", "r"]
     assert isinstance(s.explanation(), str)
     s.to_dict()
+
+
+@settings(max_examples=20)
+@given(p=symmetric_vehicles(), group=st.sampled_from(TABLE8_GROUPS))
+def test_vary_to_own_group_value_is_the_same_vehicle(p, group):
+    """Any symmetric vehicle: setting a group to its own value rebuilds the vehicle
+    (from_nondimensional at the vehicle's m_f, k1, d2) to round-off."""
+    g = gr.nondimensional(p).groups()
+    q = vary(p, {f"{group}_bar": g[group]})
+    for k, v in p.to_dict().items():
+        assert getattr(q, k) == pytest.approx(v, rel=1e-9, abs=1e-12)
