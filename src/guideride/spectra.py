@@ -353,20 +353,22 @@ def acceleration_spectrum(model, roughness, f_hz, *, walls: str = "one", coheren
         raise ParameterError("coherence", "walls='two' needs exactly one of coherence= (a real "
                              "signed coherence in [-1, 1]) or cross_psd=")
     models, shape = _as_models(model)
-    for m in models:
-        require_stable(m)
+    lam = np.linalg.eigvals(np.stack([m.A for m in models]))
+    unstable = np.flatnonzero(np.any(lam.real >= 0, axis=1))
+    if unstable.size:
+        require_stable(models[int(unstable[0])])  # raises, naming the growing mode
     sw = sidewall_response(_batch_of(models, shape), f, ell=ell, walls=walls,
                            variant=variant, outputs=(output,), method=method)
     speeds = np.array([m.params.V for m in models])
     H = sw.H.reshape(len(models), f.size, 1, -1)[:, :, 0, :]   # (nb, nf, nwalls)
     rr = _roughness(roughness_right, "roughness_right") if roughness_right is not None else r
-    psd = np.empty((len(models), f.size))
-    for b, V in enumerate(speeds):
-        PL = r.psd_temporal(f, V)
-        if walls == "one":
-            psd[b] = np.abs(H[b, :, 0]) ** 2 * PL
-            continue
-        PR = rr.psd_temporal(f, V)
+    # wall input spectra seen at each vehicle's speed (one evaluation per speed)
+    uniq, inv = np.unique(speeds, return_inverse=True)
+    PL = np.array([r.psd_temporal(f, V) for V in uniq])[inv]          # (nb, nf)
+    if walls == "one":
+        psd = np.abs(H[:, :, 0]) ** 2 * PL
+    else:
+        PR = np.array([rr.psd_temporal(f, V) for V in uniq])[inv]
         if coherence is not None:
             g = _per_freq("coherence", coherence, f.size)
             if np.any(np.abs(g) > 1):
@@ -378,9 +380,9 @@ def acceleration_spectrum(model, roughness, f_hz, *, walls: str = "one", coheren
             if np.any(np.abs(S) ** 2 > PL * PR * (1 + 1e-9)):
                 raise ParameterError("cross_psd", "|S_LR|^2 must not exceed P_LL P_RR (the "
                                      "spectral matrix must be positive semi-definite)")
-        GL, GR = H[b, :, 0], H[b, :, 1]
-        psd[b] = (np.abs(GL) ** 2 * PL + np.abs(GR) ** 2 * PR
-                  + 2.0 * (GL * S * np.conj(GR)).real)
+        GL, GR = H[:, :, 0], H[:, :, 1]
+        psd = (np.abs(GL) ** 2 * PL + np.abs(GR) ** 2 * PR
+               + 2.0 * (GL * S * np.conj(GR)).real)
     psd = np.maximum(psd, 0.0).reshape(*shape, f.size)
     norm = None
     if r.kind == "power" and (walls == "one" or roughness_right is None):
