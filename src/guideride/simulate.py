@@ -18,6 +18,11 @@ Two integrators, one right-hand side (:mod:`guideride._kernels.rk4`):
   no step straddles a discontinuity of the input. Kinks of the laws (contact
   made or lost, stops) are stepped over; the error there is one O(dt^2) local
   error per crossing, small for a step small against the contact dynamics.
+  Measured on the airtrans preset with a free gap of 0.6 in (guidebars
+  floating, wheels touching and leaving the walls all the time, 0.25 in step):
+  dt = 1e-4 s is within 5e-4 of the peak, dt = 2.5e-5 s within 1.5e-5. Where
+  no law leaves its smooth range (the Figure 5 case with the default break
+  points) RK4 is 4th order: dt = 1e-4 s is within 1e-9 of the peak.
 * ``method="adaptive"``: scipy ``solve_ivp`` (DOP853 by default) that
   *stops and restarts at every break point*: at each input jump, and, by
   terminal events, whenever an element argument crosses a kink of its law
