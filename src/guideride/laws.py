@@ -138,7 +138,16 @@ class DamperParameters:
 
 @dataclass(frozen=True)
 class GuidewayParameters:
-    """Guideway: free lateral gap per side [m] and curve radius [m]."""
+    """Guideway: free lateral gap per side [m] and curve radius [m].
+
+    Attributes
+    ----------
+    gap : float
+        Widening of the channel per side against the nominal width [m]
+        (:class:`guideride.elements.GuidewheelLaw`); negative narrows it.
+    curve_radius : float
+        Curve radius [m]; ``inf`` = straight, > 0 curves to the left.
+    """
 
     gap: float = 0.0
     curve_radius: float = math.inf
@@ -205,7 +214,10 @@ ASSUMPTIONS: dict[str, str] = {
     "the steering damping.",
     "damper.friction_velocity": "0.01 rad/s: tanh smoothing scale of the Coulomb friction "
     "(0.5 % of T_c left at 0.03 rad/s).",
-    "guideway.gap": "0: both guidewheels on their walls (the linear model's equilibrium).",
+    "guideway.gap": "0: both guidewheels on their walls, installed_deflection beyond preload "
+    "(the linear model's equilibrium). The gap is the widening of the channel per side: "
+    "beyond preload/contact_stiffness + installed_deflection (0.5025 in by default) the "
+    "wheels leave the walls on the centre line and the guidebars float.",
     "guideway.curve_radius": "inf: straight guideway.",
 }
 
