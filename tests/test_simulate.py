@@ -17,6 +17,9 @@ import math
 import numpy as np
 import pytest
 import scipy.linalg as sl
+from hypothesis import given, settings
+from hypothesis import strategies as st
+from strategies import vehicles
 
 import guideride as gr
 from guideride import laws as L
@@ -266,3 +269,16 @@ def test_stability_limit_and_default_dt(p):
     th = simulate(L.nonlinear_model(p), P.step(0.01), duration=0.1)
     assert th.meta["dt"] <= 0.1 * h and th.meta["dt"] <= 1e-3
     assert isinstance(th, TimeHistory)
+
+
+@settings(max_examples=10, deadline=None)
+@given(p=vehicles(), dof=st.sampled_from([6, 4]))
+def test_all_linear_equals_linear_for_any_vehicle(p, dof):
+    """For any vehicle, the element-table model with every law linear integrates to
+    the state-space model (eq. 19) to round-off: one set of equations."""
+    prof = P.step(1e-3)
+    a = simulate(gr.linearize(p, dof), prof, duration=0.2)
+    b = simulate(L.nonlinear_model(p, dof, linear=ALL_LINEAR), prof, duration=0.2)
+    assert a.meta["dt"] == b.meta["dt"]
+    scale = np.max(np.abs(a.states))
+    np.testing.assert_allclose(b.states, a.states, rtol=0, atol=1e-9 * scale)
