@@ -53,7 +53,6 @@ from typing import Literal
 
 import numpy as np
 
-from . import units as _units
 from .elements import (
     DeadbandLaw,
     ElementLaw,
@@ -65,12 +64,7 @@ from .elements import (
 )
 from .errors import ParameterError, ParameterFileError
 from .parameters import EXTRA_TABLES, VehicleParameters
-from .units import DIMENSIONS, Dimension, format_si, to_si
-
-# Register the one dimension the law tables need beyond units.DIMENSIONS
-# (the friction velocity of the damper, an angle per time).
-DIMENSIONS.setdefault("angular_velocity", Dimension("angular velocity [angle/time]", "rad/s"))
-_units._ANGLE_POWER.setdefault("angular_velocity", 1)
+from .units import format_si, to_si
 
 _LBF = 4.4482216152605
 _IN = 0.0254

@@ -69,6 +69,7 @@ DIMENSIONS: dict[str, Dimension] = {
     "frequency": Dimension("frequency [1/time] (Hz)", "Hz"),
     "acceleration": Dimension("acceleration [length/time^2]", "m/s**2"),
     "angle": Dimension("angle [angle]", "rad"),
+    "angular_velocity": Dimension("angular velocity [angle/time]", "rad/s"),
     "roughness_a": Dimension("roughness constant A [length]", "m"),
 }
 
@@ -77,7 +78,7 @@ DIMENSIONS: dict[str, Dimension] = {
 #: the radian as dimensionless, so this is checked separately from the
 #: dimension: ``"600 lbf"`` for ``c`` and ``"400 lbf*rad/in"`` for ``k1``
 #: are errors, not silent per-radian readings.
-_ANGLE_POWER = {"angle": 1}
+_ANGLE_POWER = {"angle": 1, "angular_velocity": 1}
 
 _TWO_PI = 2.0 * math.pi
 
