@@ -93,11 +93,13 @@ def test_state_space_rows_match_model_output(m6):
 
 @pytest.mark.parametrize("dof", [6, 4])
 @pytest.mark.parametrize("ell", [0.0, -1.7, 2.3])
-def test_fast_displacement_row_equals_model_output(air, dof, ell):
+def test_displacement_rows_equal_model_output(air, dof, ell):
     m = gr.linearize(air.replace(n_r=0.5, r2=0.3), dof, ell=ell)
     c, d = m.output("displacement")
-    np.testing.assert_array_equal(fr._displacement_row(m), c[:m.n])
+    pz, pv, pa, pu = fr._output_rows(m, "displacement")
+    np.testing.assert_array_equal(pz, c[:m.n])
     assert not np.any(c[m.n:]) and not np.any(d)
+    assert not (np.any(pv) or np.any(pa) or np.any(pu))
 
 
 def test_python_control_agrees(m6):

@@ -60,7 +60,7 @@ import numpy as np
 
 from ._kernels.frf import modal_frf, pack_sections, second_order_frf
 from .errors import ModelError, ParameterError, UnitError
-from .model import ELEMENT_NAMES, INPUT_NAMES, STATE_NAMES_6, LinearModel, NonlinearModel
+from .model import ELEMENT_NAMES, INPUT_NAMES, LinearModel, NonlinearModel
 
 __all__ = [
     "FrequencyResponse", "SidewallResponse", "Peak", "frequency_response",
@@ -187,29 +187,13 @@ def _as_models(model) -> tuple[list[LinearModel], tuple[int, ...]]:
     return models, tuple(shape)
 
 
-_XM, _PSI = STATE_NAMES_6.index("x_m"), STATE_NAMES_6.index("psi")
-
-
-def _displacement_row(m: LinearModel) -> np.ndarray:
-    """Row p of the body's lateral displacement at ``ell``, ``x_m + ell psi``
-    (eq. 15), on the model's coordinates: ``(e_xm + ell e_psi) T``. Equal to
-    ``m.output("displacement")`` (tested), without its per-call cost."""
-    return m.T[_XM] + m.ell * m.T[_PSI]
-
-
 def _output_rows(m: LinearModel, name: str):
-    """Second-order output rows (p_z, p_v, p_a, p_u) of one output."""
+    """Second-order output rows (p_z, p_v, p_a, p_u) of one output
+    (:meth:`LinearModel.output_rows`)."""
     if name not in OUTPUT_UNITS:
         raise ParameterError("output", f"unknown output {name!r}; allowed: "
                              f"{', '.join(OUTPUT_UNITS)}")
-    n = m.n
-    if name in ("acceleration", "displacement"):
-        row = _displacement_row(m)
-        if name == "acceleration":  # y = p_a z'' (eqs. 15, 39)
-            return np.zeros(n), np.zeros(n), row, np.zeros(4)
-        return row, np.zeros(n), np.zeros(n), np.zeros(4)
-    c, d = m.output(name)
-    return c[:n].copy(), c[n:].copy(), np.zeros(n), np.asarray(d, dtype=float).copy()
+    return tuple(np.array(r, dtype=float) for r in m.output_rows(name))
 
 
 @dataclass

@@ -57,6 +57,7 @@ equations are ``(P M6 T) q'' = P sum_e b_e F_e(s_e(Tq, Tq', u))``.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 from typing import Literal
 
@@ -78,6 +79,12 @@ ELEMENT_LAWS = (
     "c", "c", "c_t", "c_t", "b_w", "b_w",
 )
 _IDX = {n: i for i, n in enumerate(STATE_NAMES_6)}
+#: Outputs that are an element's argument (LinearModel.output).
+_ELEMENT_OUTPUTS = {
+    "deflection_f": "k2_f", "deflection_r": "k2_r", "link_f": "k3_f", "link_r": "k3_r",
+    "funk": "k4", "slip_f": "c_f", "slip_r": "c_r", "guidewheel_fl": "k1_fl",
+    "guidewheel_fr": "k1_fr", "guidewheel_rl": "k1_rl", "guidewheel_rr": "k1_rr",
+}
 
 
 def _ro(a: np.ndarray) -> np.ndarray:
@@ -473,6 +480,54 @@ class LinearModel:
         "guidewheel_fl", "guidewheel_fr", "guidewheel_rl", "guidewheel_rr",
     )
 
+    @functools.cached_property
+    def _table(self) -> ElementTable:
+        return element_table(self.params)
+
+    @functools.cached_property
+    def _Minv(self) -> np.ndarray:
+        return _ro(np.linalg.inv(self.M))
+
+    def output_rows(self, name: str, *, ell: float | None = None):
+        """Second-order rows of an output: ``y = p_z z + p_v z' + p_a z'' + p_u u``.
+
+        Parameters
+        ----------
+        name : str
+            One of :attr:`OUTPUTS` (see :meth:`output`).
+        ell : float, optional
+            Passenger position [m]; default the model's.
+
+        Returns
+        -------
+        p_z, p_v, p_a : ndarray, shape (n,)
+            Rows on the model's coordinates, their rates and accelerations.
+        p_u : ndarray, shape (4,)
+            Row on the wall inputs.
+        """
+        n = self.dof
+        ell = self.ell if ell is None else float(ell)
+        pz6, pv6, pa6, pu = np.zeros(6), np.zeros(6), np.zeros(6), np.zeros(4)
+        if name == "acceleration":
+            pa6[_IDX["x_m"]], pa6[_IDX["psi"]] = 1.0, ell
+        elif name == "displacement":
+            pz6[_IDX["x_m"]], pz6[_IDX["psi"]] = 1.0, ell
+        elif name in _IDX:
+            pz6[_IDX[name]] = 1.0
+        else:
+            key = _ELEMENT_OUTPUTS.get(name)
+            if key is None:
+                raise ParameterError(
+                    "output", f"unknown output {name!r}; allowed: {', '.join(self.OUTPUTS)}"
+                )
+            tab = self._table
+            i = ELEMENT_NAMES.index(key)
+            pz6, pv6, pu = tab.a_z[i].copy(), tab.a_v[i].copy(), tab.a_u[i].copy()
+        pz, pv, pa = pz6 @ self.T, pv6 @ self.T, pa6 @ self.T
+        if name in ("link_f", "link_r") and self.dof == 4:
+            pz = np.zeros(n)  # rigid link: identically zero (round-off removed)
+        return pz, pv, pa, pu
+
     def output(self, name: str, *, ell: float | None = None) -> tuple[np.ndarray, np.ndarray]:
         """Output row ``c`` and feedthrough ``d`` so that ``y = c x + d u``.
 
@@ -494,33 +549,14 @@ class LinearModel:
             * ``guidewheel_fl`` ...: guidewheel spring arguments [m].
         ell : float, optional
             Passenger position [m]; default the model's.
+
+        Notes
+        -----
+        With ``z'' = M^-1 (G u - K z - C z')`` (eq. 18):
+        ``c = [p_z - p_a M^-1 K, p_v - p_a M^-1 C]``, ``d = p_u + p_a M^-1 G``.
         """
-        n = self.dof
-        ell = self.ell if ell is None else float(ell)
-        tab = element_table(self.params)
-        pz6, pv6, pa6, pu = np.zeros(6), np.zeros(6), np.zeros(6), np.zeros(4)
-        el = {nm: i for i, nm in enumerate(ELEMENT_NAMES)}
-        if name == "acceleration":
-            pa6[_IDX["x_m"]], pa6[_IDX["psi"]] = 1.0, ell
-        elif name == "displacement":
-            pz6[_IDX["x_m"]], pz6[_IDX["psi"]] = 1.0, ell
-        elif name in _IDX:
-            pz6[_IDX[name]] = 1.0
-        else:
-            key = {"deflection_f": "k2_f", "deflection_r": "k2_r", "link_f": "k3_f",
-                   "link_r": "k3_r", "funk": "k4", "slip_f": "c_f", "slip_r": "c_r",
-                   "guidewheel_fl": "k1_fl", "guidewheel_fr": "k1_fr",
-                   "guidewheel_rl": "k1_rl", "guidewheel_rr": "k1_rr"}.get(name)
-            if key is None:
-                raise ParameterError(
-                    "output", f"unknown output {name!r}; allowed: {', '.join(self.OUTPUTS)}"
-                )
-            i = el[key]
-            pz6, pv6, pu = tab.a_z[i].copy(), tab.a_v[i].copy(), tab.a_u[i].copy()
-        pz, pv, pa = pz6 @ self.T, pv6 @ self.T, pa6 @ self.T
-        if name in ("link_f", "link_r") and self.dof == 4:
-            pz = np.zeros(n)  # rigid link: identically zero (round-off removed)
-        Minv = np.linalg.inv(self.M)
+        pz, pv, pa, pu = self.output_rows(name, ell=ell)
+        Minv = self._Minv
         c = np.concatenate([pz - pa @ Minv @ self.K, pv - pa @ Minv @ self.C])
         d = pu + pa @ Minv @ self.G
         return c, d
