@@ -278,3 +278,21 @@ def test_vary_to_own_group_value_is_the_same_vehicle(p, group):
     q = vary(p, {f"{group}_bar": g[group]})
     for k, v in p.to_dict().items():
         assert getattr(q, k) == pytest.approx(v, rel=1e-9, abs=1e-12)
+
+
+@pytest.mark.parametrize("engine", ["scipy", "h5netcdf"])
+def test_netcdf_engines(tmp_path, monkeypatch, engine):
+    import xarray as xr
+
+    from guideride import sensitivity
+
+    if engine == "h5netcdf":
+        pytest.importorskip("h5py")
+    monkeypatch.setattr(sensitivity, "_netcdf_engine", lambda: engine)
+    ds = sweep({"r": [0.05, 0.15]}, analysis="modes")
+    path = to_netcdf(ds, tmp_path / f"{engine}.nc")
+    with xr.open_dataset(path) as back:
+        assert back.attrs["netcdf_engine"] == engine
+        assert list(back["parameter"].values) == ["nominal", "r", "r"]
+        np.testing.assert_array_equal(back["f_undamped_hz"].values,
+                                      ds["f_undamped_hz"].values)
