@@ -281,16 +281,13 @@ def test_vary_to_own_group_value_is_the_same_vehicle(p, group):
 
 
 @pytest.mark.parametrize("engine", ["scipy", "h5netcdf"])
-def test_netcdf_engines(tmp_path, monkeypatch, engine):
+def test_netcdf_engines(tmp_path, engine):
     import xarray as xr
 
-    from guideride import sensitivity
+    from guideride._io import write_netcdf
 
-    if engine == "h5netcdf":
-        pytest.importorskip("h5py")
-    monkeypatch.setattr(sensitivity, "_netcdf_engine", lambda: engine)
     ds = sweep({"r": [0.05, 0.15]}, analysis="modes")
-    path = to_netcdf(ds, tmp_path / f"{engine}.nc")
+    path = write_netcdf(ds, tmp_path / f"{engine}.nc", engine=engine)
     with xr.open_dataset(path) as back:
         assert back.attrs["netcdf_engine"] == engine
         assert list(back["parameter"].values) == ["nominal", "r", "r"]

@@ -14,6 +14,8 @@ from pathlib import Path
 
 import numpy as np
 
+from ._io import atomic_write
+
 __all__ = ["plot_frf", "plot_sidewall", "plot_spectrum", "plot_weighting", "save_figure",
            "new_axes"]
 
@@ -174,7 +176,6 @@ def plot_weighting(ax=None, f_hz=None, *, title: str | None = None):
 
 def save_figure(fig, path, *, dpi: int = 150) -> Path:
     """Write a figure atomically; the format follows the suffix (.png, .pdf, .svg)."""
-    from .cli._common import atomic_write
 
     path = Path(path)
     fmt = path.suffix.lstrip(".").lower() or "png"

@@ -55,9 +55,7 @@ from __future__ import annotations
 import itertools
 import json
 import math
-import os
 import sys
-import tempfile
 import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
@@ -67,6 +65,7 @@ from pathlib import Path
 
 import numpy as np
 
+from ._io import write_netcdf
 from .errors import ParameterError
 from .model import linearize
 from .modes import modes as compute_modes
@@ -445,50 +444,20 @@ def _nominal_value(base: VehicleParameters, key: str) -> float:
     return float(getattr(nondimensional(base), name))
 
 
-def _netcdf_engine() -> str:
-    """``h5netcdf`` (NetCDF4) when its HDF5 backend is importable, else scipy (NetCDF3)."""
-    try:
-        import h5netcdf  # noqa: F401
-        import h5py  # noqa: F401
-    except ImportError:
-        return "scipy"
-    return "h5netcdf"
-
-
 def to_netcdf(ds, path) -> Path:
     """Save a sweep (or study) dataset to NetCDF atomically.
 
-    Uses the h5netcdf engine (NetCDF4) when h5py is installed, otherwise
-    scipy's NetCDF3 writer (always available); both read back with
-    ``xarray.open_dataset``. The engine is stored in the ``netcdf_engine``
-    attribute.
+    See :func:`guideride._io.write_netcdf` (NetCDF4 through h5netcdf; the
+    engine is stored in the ``netcdf_engine`` attribute).
+
+    Parameters
+    ----------
+    ds : xarray.Dataset
+        From :func:`sweep` or :func:`table8_study`.
+    path : str or path
+        The file.
     """
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    engine = _netcdf_engine()
-    ds = ds.copy()
-    for name in list(ds.variables):  # object-dtype strings -> fixed str
-        if ds[name].dtype == object:
-            ds[name] = ds[name].astype(str)
-    if engine == "scipy":  # NetCDF3: no int64
-        for name in list(ds.variables):
-            if ds[name].dtype.kind in "iu":
-                ds[name] = ds[name].astype(np.int32)
-    ds.attrs = {k: (json.dumps(v) if isinstance(v, (dict, bool)) else v)
-                for k, v in ds.attrs.items()}
-    ds.attrs["netcdf_engine"] = engine
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    os.close(fd)
-    try:
-        ds.to_netcdf(tmp, engine=engine)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
-    return path
+    return write_netcdf(ds, path)
 
 
 # ----------------------------------------------------------------------

@@ -42,6 +42,7 @@ from typing import NamedTuple
 
 import numpy as np
 
+from ._io import atomic_write, write_netcdf
 from ._kernels import rk4 as _k
 from .elements import GuidewheelLaw, Hinge, hinge_of
 from .errors import ModelError, ParameterError
@@ -369,7 +370,6 @@ class TimeHistory:
         path : str or path
             The file.
         """
-        from .cli._common import atomic_write
 
         head, data = self.columns()
         lines = [",".join(head)]
@@ -412,29 +412,15 @@ class TimeHistory:
         return ds
 
     def to_netcdf(self, path) -> None:
-        """Write NetCDF via :meth:`to_xarray`, atomically (engine h5netcdf, else
-        netCDF4, else scipy's netCDF3, whichever is installed).
+        """Write NetCDF via :meth:`to_xarray`, atomically
+        (:func:`guideride._io.write_netcdf`).
 
         Parameters
         ----------
         path : str or path
             The file.
         """
-        import os
-        import tempfile
-        from pathlib import Path
-
-        path = Path(path)
-        path.parent.mkdir(parents=True, exist_ok=True)
-        fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-        os.close(fd)
-        try:
-            self.to_xarray().to_netcdf(tmp, engine=_netcdf_engine())
-            os.replace(tmp, path)
-        except BaseException:
-            if os.path.exists(tmp):
-                os.unlink(tmp)
-            raise
+        write_netcdf(self.to_xarray(), path)
 
     def plot(self, ax=None, *, states: Sequence[str] = (), label: str | None = None):
         """Plot ``y`` (and optionally some states) against time; returns the axes.
@@ -463,16 +449,6 @@ class TimeHistory:
         if label or states:
             ax.legend()
         return ax
-
-
-def _netcdf_engine() -> str:
-    import importlib.util
-
-    for mod, engine in (("h5py", "h5netcdf"), ("netCDF4", "netcdf4")):
-        if importlib.util.find_spec(mod) is not None and (
-                engine != "h5netcdf" or importlib.util.find_spec("h5netcdf") is not None):
-            return engine
-    return "scipy"
 
 
 def _split_unit(col: str) -> tuple[str, str]:

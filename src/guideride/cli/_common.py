@@ -7,14 +7,13 @@ import functools
 import io
 import json
 import math
-import os
 import sys
-import tempfile
 from pathlib import Path
 
 import click
 import numpy as np
 
+from .._io import atomic_write
 from ..errors import GuiderideError
 from ..parameters import resolve
 from ..units import to_si
@@ -102,26 +101,6 @@ def dumps_json(obj) -> str:
 
 def echo_json(obj) -> None:
     click.echo(dumps_json(obj))
-
-
-def atomic_write(path, data: str | bytes) -> Path:
-    """Write a file atomically: to a temporary file beside it, then rename."""
-    path = Path(path)
-    path.parent.mkdir(parents=True, exist_ok=True)
-    mode = "wb" if isinstance(data, bytes) else "w"
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, mode, **({} if mode == "wb" else {"encoding": "utf-8",
-                                                              "newline": ""})) as fh:
-            fh.write(data)
-        os.replace(tmp, path)
-    except BaseException:
-        try:
-            os.unlink(tmp)
-        except OSError:
-            pass
-        raise
-    return path
 
 
 def write_csv(path, header: list[str], rows) -> Path:
