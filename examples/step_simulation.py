@@ -10,8 +10,8 @@ from guideride.simulate import figure5
 
 runs = figure5(gr.airtrans(), duration=2.0)  # ell = 48 in ahead of the centre
 for kind, th in runs.items():
-    t_pk, y_pk = th.peak()
-    print(f"{kind:>9}: largest |y| = {abs(y_pk):.3f} m/s^2 at t = {t_pk:.3f} s")
+    pk = th.peak()
+    print(f"{kind:>9}: largest |y| = {abs(pk.value):.3f} m/s^2 at t = {pk.time:.3f} s")
 if len(sys.argv) > 1:
     runs["linear"].to_csv(sys.argv[1])
     print("saved", sys.argv[1])
