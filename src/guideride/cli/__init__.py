@@ -25,13 +25,9 @@ def cli():
 
 # Command modules register themselves on import (each owns one file).
 from . import core as _core  # noqa: E402,F401
-
-for _mod in ("frequency", "timedomain", "report"):
-    try:
-        __import__(f"{__name__}.{_mod}")
-    except ModuleNotFoundError as _exc:  # the module is not written yet
-        if _exc.name != f"{__name__}.{_mod}":
-            raise
+from . import frequency as _frequency  # noqa: E402,F401
+from . import report as _report  # noqa: E402,F401
+from . import timedomain as _timedomain  # noqa: E402,F401
 
 
 def main(argv=None) -> int:
