@@ -33,8 +33,15 @@ from numba import njit
 
 _BLOCK = 128
 
+#: LLVM fast-math flags for the modal kernel: reassociation, contraction
+#: (FMA) and reciprocal arithmetic let the blocked section loops vectorise;
+#: "nnan"/"ninf" are left out, so a pole on the jw axis still gives inf/nan
+#: rather than undefined behaviour. Accuracy against the direct solve is
+#: tested (1e-10 of max|H|; measured about 3e-13).
+_FAST = {"reassoc", "contract", "arcp", "nsz", "afn"}
 
-@njit(cache=True, error_model="numpy")
+
+@njit(cache=True, error_model="numpy", fastmath=_FAST)
 def _accumulate(w, bw, i0, m, b, p, q, alpha, beta, lam1, r1, d, n2b, n1b, B, acc_re, acc_im,
                 dr, di, dwr, dwi):  # pragma: no cover - compiled
     """One frequency block of the section sum into acc (see :func:`modal_frf`)."""
@@ -81,7 +88,7 @@ def _accumulate(w, bw, i0, m, b, p, q, alpha, beta, lam1, r1, d, n2b, n1b, B, ac
                 acc_im[o + i] += a * di[i]
 
 
-@njit(cache=True, error_model="numpy")
+@njit(cache=True, error_model="numpy", fastmath=_FAST)
 def modal_frf(w, p, q, alpha, beta, lam1, r1, d, n2b, n1b, alpha_lo, beta_lo, r1_lo, d_lo,
               scale_lo, wc, out):  # pragma: no cover - compiled
     """Pole-residue frequency response as second-order sections.
