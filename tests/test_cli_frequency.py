@@ -161,3 +161,24 @@ def test_spectrum_unstable_vehicle(capsys, tmp_path):
 ])
 def test_spectrum_bad_input(capsys, argv, msg):
     assert msg in bad(capsys, "spectrum", *argv)
+
+
+@pytest.mark.parametrize("cmd", [["frf", "--freq", "1,2"],
+                                 ["spectrum", "--roughness", "airtrans-fig11"]])
+def test_plot_with_unknown_image_suffix_is_bad_input(capsys, tmp_path, cmd):
+    # was exit 1 with matplotlib's ValueError, after all the work
+    target = tmp_path / "fig.txt"
+    err = bad(capsys, *cmd, "--plot", str(target), "--json")
+    assert "--plot" in err and "'txt'" in err and "png" in err
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_save_figure_rejects_unknown_suffix(tmp_path):
+    from guideride.errors import ParameterError
+    from guideride.plotting import new_axes, save_figure
+
+    fig, _ = new_axes()
+    with pytest.raises(ParameterError, match="unknown image format 'jpgg'"):
+        save_figure(fig, tmp_path / "x.jpgg")
+    assert list(tmp_path.iterdir()) == []
+    assert save_figure(fig, tmp_path / "x.svg").read_bytes().lstrip().startswith(b"<?xml")

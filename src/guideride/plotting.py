@@ -17,7 +17,7 @@ import numpy as np
 from ._io import atomic_write
 
 __all__ = ["plot_frf", "plot_sidewall", "plot_spectrum", "plot_weighting", "save_figure",
-           "new_axes"]
+           "figure_format", "new_axes"]
 
 _FREQ_LABEL = "frequency f [Hz]"
 _PHYS = {"1/s^2": "(m/s$^2$)/m", "1": "m/m", "rad/m": "rad/m"}
@@ -174,11 +174,38 @@ def plot_weighting(ax=None, f_hz=None, *, title: str | None = None):
     return ax
 
 
+def figure_format(path, *, name: str = "plot") -> str:
+    """The image format of ``path`` from its suffix (no suffix: png).
+
+    Raises
+    ------
+    ParameterError
+        A suffix matplotlib cannot write (named, with the allowed ones), so a
+        caller can check ``--plot FILE`` before computing anything.
+    """
+    from matplotlib.backend_bases import FigureCanvasBase
+
+    from .errors import ParameterError
+
+    fmt = Path(path).suffix.lstrip(".").lower() or "png"
+    allowed = FigureCanvasBase.get_supported_filetypes()
+    if fmt not in allowed:
+        raise ParameterError(name, f"cannot write a figure as {str(path)!r}: unknown image "
+                             f"format {fmt!r}; allowed suffixes: {', '.join(sorted(allowed))}")
+    return fmt
+
+
 def save_figure(fig, path, *, dpi: int = 150) -> Path:
-    """Write a figure atomically; the format follows the suffix (.png, .pdf, .svg)."""
+    """Write a figure atomically; the format follows the suffix (.png, .pdf, .svg).
+
+    Raises
+    ------
+    ParameterError
+        An unknown suffix (see :func:`figure_format`); nothing is written.
+    """
 
     path = Path(path)
-    fmt = path.suffix.lstrip(".").lower() or "png"
+    fmt = figure_format(path)
     buf = io.BytesIO()
     fig.savefig(buf, format=fmt, dpi=dpi)
     return atomic_write(path, buf.getvalue())

@@ -75,6 +75,14 @@ def _frequencies(freq, band, default):
     return parse_band(band if band is not None else default)
 
 
+def _check_plot(path) -> None:
+    """Refuse an unknown ``--plot`` image suffix before any work (exit 2)."""
+    if path:
+        from ..plotting import figure_format
+
+        figure_format(path, name="--plot")
+
+
 def _save_plot(path, draw) -> None:
     from ..plotting import new_axes, save_figure
 
@@ -101,6 +109,7 @@ def frf_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file, freq, 
             plot_file):
     """Transfer functions G1..G4 from the guidewheels to the output (eqs. 37-42) and the
     one-wall response G = G1 + G3 exp(-j w 2 d1/V) (eq. 46)."""
+    _check_plot(plot_file)
     p = resolve_vehicle(params_file, preset_name, speed, ell)
     f = _frequencies(freq, band, DEFAULT_FRF_BAND)
     model = linearize(p, int(dof))
@@ -186,6 +195,7 @@ def spectrum_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file, r
         raise BadInput("--walls two needs --coherence X (a real signed coherence in [-1, 1])")
     if walls == "one" and coherence is not None:
         raise BadInput("--coherence applies to --walls two only")
+    _check_plot(plot_file)
     p = resolve_vehicle(params_file, preset_name, speed, ell)
     f = _frequencies(freq, band, DEFAULT_SPECTRUM_BAND)
     r = _roughness_from_options(roughness, rconst, rspeed)
