@@ -64,6 +64,18 @@ def test_files_present(fast_report):
     assert (out / "data" / "figure12_measured.csv").is_file()
 
 
+def test_report_is_readable_like_any_new_directory(fast_report):
+    # tempfile made the build directory 0700 and the NetCDF files 0600: a report
+    # copied to a web server or shared with a colleague was unreadable
+    out, _ = fast_report
+    umask = os.umask(0)
+    os.umask(umask)
+    assert out.stat().st_mode & 0o777 == 0o777 & ~umask
+    for p in out.rglob("*"):
+        want = (0o777 if p.is_dir() else 0o666) & ~umask
+        assert p.stat().st_mode & 0o777 == want, p
+
+
 def test_results_json_tables(fast_report):
     out, _ = fast_report
     r = json.loads((out / "results.json").read_text())

@@ -1038,6 +1038,7 @@ def reproduce(out_dir, *, fast: bool = False, measured=None,
         (tmp / "index.html").write_text(_index_html(tables, figs, (study, study28), summary,
                                                     notes),
                                         encoding="utf-8")
+        _default_modes(tmp)
         _swap_into_place(tmp, out_dir)
         done = True
         say(f"done: {out_dir / 'index.html'}")
@@ -1054,6 +1055,20 @@ def _part(name, fn, *args, **kwargs):
         raise
     except Exception as exc:  # noqa: BLE001 - name the part that failed
         raise ReproduceError(f"{name} failed: {type(exc).__name__}: {exc}") from exc
+
+
+def _default_modes(root: Path) -> None:
+    """Give the report the permissions of an ordinary ``mkdir``/``open`` under the
+    umask: ``tempfile`` creates the build directory (and the atomic writer its
+    files) private (0700/0600), which would leave a published report unreadable."""
+    umask = os.umask(0)
+    os.umask(umask)
+    os.chmod(root, 0o777 & ~umask)
+    for dirpath, dirnames, filenames in os.walk(root):
+        for d in dirnames:
+            os.chmod(os.path.join(dirpath, d), 0o777 & ~umask)
+        for f in filenames:
+            os.chmod(os.path.join(dirpath, f), 0o666 & ~umask)
 
 
 def _swap_into_place(tmp: Path, out_dir: Path) -> None:
