@@ -182,3 +182,34 @@ def test_save_figure_rejects_unknown_suffix(tmp_path):
         save_figure(fig, tmp_path / "x.jpgg")
     assert list(tmp_path.iterdir()) == []
     assert save_figure(fig, tmp_path / "x.svg").read_bytes().lstrip().startswith(b"<?xml")
+
+
+def test_spectrum_from_a_table_narrower_than_the_ride_bands(capsys, tmp_path):
+    # a measured roughness 1-10 Hz: the spectrum over --band 1:10 is defined; the
+    # 0.5-80 / 0.5-8 Hz ride numbers are not (no extrapolation) -- they were an
+    # error that killed the whole command, now null with a warning naming the band
+    table = tmp_path / "narrow.csv"
+    f = np.geomspace(1, 10, 20)
+    table.write_text("f_hz,psd_m2_per_hz\n" + "".join(f"{x!r},{1e-6 / x**2!r}\n"
+                                                      for x in f.tolist()))
+    rc, out, err = run(capsys, "spectrum", "--roughness", str(table), "--band", "1:10:30",
+                       "--json")
+    assert rc == 0, err
+    d = json.loads(out)
+    assert set(d) == SPEC_KEYS
+    assert d["rms_m_s2"] == {"0.5-80": None, "0.5-8": None}
+    assert d["rms_wd_m_s2"] == {"0.5-80": None, "0.5-8": None}
+    assert len(d["third_octave"]["centre_hz"]) == 9 and all(np.isfinite(d["psd"]))
+    assert err.count("warning:") == 2 and "0.5-8 Hz" in err and "1-10 Hz" in err
+    # a table covering the bands gives numbers equal to the power law it samples
+    wide = tmp_path / "wide.csv"
+    f = np.geomspace(0.1, 100, 40)
+    V = gr.airtrans().V
+    wide.write_text("n_cycles_per_m,psd_m3\n" + "".join(
+        f"{x!r},{1.2192e-06 / x**2!r}\n" for x in (f / V).tolist()))
+    _, out_t, _ = run(capsys, "spectrum", "--roughness", str(wide), "--freq", "1", "--json")
+    _, out_p, _ = run(capsys, "spectrum", "--roughness", "airtrans-fig11", "--freq", "1",
+                      "--json")
+    for k in ("rms_m_s2", "rms_wd_m_s2"):
+        for b in ("0.5-80", "0.5-8"):
+            assert json.loads(out_t)[k][b] == pytest.approx(json.loads(out_p)[k][b], rel=1e-9)

@@ -172,3 +172,21 @@ def test_table_validation_direct():
     with pytest.raises(ParameterError, match="kind: must be"):
         roughness_from_table([1, 2], [1, 1], kind="other")
     assert math.isnan(roughness_from_table([1, 2], [1, 1]).constant)
+
+
+def test_temporal_range_is_where_the_table_is_defined(tmp_path):
+    assert omega2(1e-6).temporal_range(V) == (0.0, math.inf)
+    n = np.array([0.1, 1.0, 10.0])
+    sp = roughness_from_table(n, 1e-7 / n**2, kind="spatial")
+    assert sp.temporal_range(V) == pytest.approx((0.1 * V, 10.0 * V), rel=1e-15)
+    f = np.array([1.0, 2.0, 10.0])
+    t0 = roughness_from_table(f, 1e-6 / f**2, kind="temporal")
+    t1 = roughness_from_table(f, 1e-6 / f**2, kind="temporal", speed=V)
+    assert t0.temporal_range(2 * V) == (1.0, 10.0)
+    lo, hi = t1.temporal_range(2 * V)
+    assert (lo, hi) == pytest.approx((2.0, 20.0), rel=1e-15)
+    for r in (sp, t0, t1):  # defined inside, an error just outside
+        lo, hi = r.temporal_range(2 * V)
+        r.psd_temporal([lo, hi], 2 * V)
+        with pytest.raises(ParameterError, match="outside the roughness table"):
+            r.psd_temporal([hi * 1.001], 2 * V)

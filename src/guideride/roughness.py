@@ -195,6 +195,26 @@ class Roughness:
             return self._interp(f, "f [Hz]")
         return self.psd_spatial(f / V) / V
 
+    def temporal_range(self, V) -> tuple[float, float]:
+        """The frequencies [Hz] at which :meth:`psd_temporal` is defined at speed
+        ``V``: ``(0, inf)`` for a power law, the table's range seen at ``V`` for
+        a table (which is not extrapolated).
+
+        Parameters
+        ----------
+        V : float or str
+            Forward speed [m/s].
+        """
+        if self.kind == "power":
+            return 0.0, math.inf
+        lo, hi = float(self.table_x[0]), float(self.table_x[-1])
+        V = _speed(V)
+        if self.kind == "spatial-table":
+            return lo * V, hi * V
+        if self.reference_speed is None:
+            return lo, hi
+        return lo * V / self.reference_speed, hi * V / self.reference_speed
+
     def normalization(self, V) -> float:
         """The factor of Figures 11-12: ``C V^(p-1)`` (``A V`` for omega2 [m^2/s],
         ``K V^1.8`` for omega2.8), so that ``P_t(f) = C V^(p-1) / f^p``.

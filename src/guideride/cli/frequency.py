@@ -27,7 +27,7 @@ from ..errors import ParameterError
 from ..frequency import OUTPUT_UNITS, frequency_axis, log_band, sidewall_response
 from ..model import linearize
 from . import cli
-from ._common import BadInput, echo_json, resolve_vehicle, shared, write_csv
+from ._common import BadInput, echo_json, resolve_vehicle, shared, warn, write_csv
 
 DEFAULT_FRF_BAND = "0.1:100:1000"
 DEFAULT_SPECTRUM_BAND = "0.1:100:2000"
@@ -164,6 +164,31 @@ def _roughness_from_options(kind: str, constant, rspeed):
                    f"{', '.join(ROUGHNESS_PRESETS)}, or a CSV file")
 
 
+def _ride_numbers(model, r, V, kw) -> dict:
+    """The ride numbers over the labelled bands on 20001 log-spaced points over
+    0.5-80 Hz. A band that a roughness table does not cover at this speed (the
+    table is not extrapolated) gets ``None`` and a warning on stderr, so that a
+    table narrower than 0.5-80 Hz still gives its spectrum."""
+    from ..spectra import STANDARD_BANDS, acceleration_spectrum
+
+    lo = min(b[0] for b in STANDARD_BANDS.values())
+    hi = max(b[1] for b in STANDARD_BANDS.values())
+    tlo, thi = r.temporal_range(V)
+    eps = 1e-12
+    if tlo <= lo * (1 + eps) and thi >= hi * (1 - eps):
+        return acceleration_spectrum(model, r, log_band(lo, hi, 20001), **kw).ride_numbers()
+    ride: dict = {"rms_m_s2": {}, "rms_wd_m_s2": {}}
+    for name, (a, b) in STANDARD_BANDS.items():
+        if tlo <= a * (1 + eps) and thi >= b * (1 - eps):
+            s = acceleration_spectrum(model, r, log_band(a, b, 20001), **kw)
+            ride["rms_m_s2"][name], ride["rms_wd_m_s2"][name] = s.rms(a, b), s.rms_wd(a, b)
+        else:
+            ride["rms_m_s2"][name] = ride["rms_wd_m_s2"][name] = None
+            warn(f"--roughness {r.name}: the table covers {tlo:.4g}-{thi:.4g} Hz at V = "
+                 f"{V:.4g} m/s, not the band {name} Hz; its r.m.s. values are null")
+    return ride
+
+
 @cli.command("spectrum")
 @shared
 @click.option("--roughness", "roughness", required=True,
@@ -202,10 +227,7 @@ def spectrum_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file, r
     model = linearize(p, int(dof))
     kw = dict(walls=walls, coherence=coherence)
     spec = acceleration_spectrum(model, r, f, **kw)
-    lo = min(b[0] for b in STANDARD_BANDS.values())
-    hi = max(b[1] for b in STANDARD_BANDS.values())
-    dense = acceleration_spectrum(model, r, log_band(lo, hi, 20001), **kw)
-    ride = dense.ride_numbers()
+    ride = _ride_numbers(model, r, p.V, kw)
     centre = third_octave_bands(f[0], f[-1])[0] if f.size > 1 else np.zeros(0)
     if centre.size:
         grid = acceleration_spectrum(model, r, log_band(f[0], f[-1], 20001), **kw)
@@ -239,8 +261,12 @@ def spectrum_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file, r
         click.echo(f"# {p.name}, {dof}-DOF, ell = {p.ell:.4g} m, V = {p.V:.4g} m/s, "
                    f"{walls} wall(s); {r.describe()}")
         for band_name in STANDARD_BANDS:
-            click.echo(f"rms {band_name} Hz: {ride['rms_m_s2'][band_name]:.5g} m/s^2   "
-                       f"Wd-weighted: {ride['rms_wd_m_s2'][band_name]:.5g} m/s^2")
+            a, aw = ride["rms_m_s2"][band_name], ride["rms_wd_m_s2"][band_name]
+            if a is None:
+                click.echo(f"rms {band_name} Hz: not available (the roughness table does "
+                           "not cover the band)")
+                continue
+            click.echo(f"rms {band_name} Hz: {a:.5g} m/s^2   Wd-weighted: {aw:.5g} m/s^2")
         click.echo(f"{'f [Hz]':>12} {'PSD [(m/s^2)^2/Hz]':>20}")
         for fi, pi in zip(f, spec.psd, strict=True):
             click.echo(f"{fi:12.5g} {pi:20.6g}")
