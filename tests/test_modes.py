@@ -166,6 +166,21 @@ def test_table7_damped(m6, m4):
                                                               for d in m6.damped[4:])
 
 
+
+def test_growing_mode_has_a_negative_damping_ratio(airtrans_params):
+    """Without steering damping (b_w = 0) the two highest modes of the airtrans
+    vehicle grow (Re lambda > 0). Their damping ratio must be negative
+    (-Re lambda/|lambda|), not the |Re lambda|/|lambda| of a decaying mode, and the
+    table says so: an unstable vehicle is never shown as damped."""
+    m = gr.modes(gr.linearize(airtrans_params.replace(b_w=0.0)))
+    growing = [d for d in m.damped if d.eigenvalue.real > 0]
+    assert growing
+    for d in m.damped:
+        assert d.damping_ratio == pytest.approx(-d.eigenvalue.real / abs(d.eigenvalue))
+    assert all(d.damping_ratio < 0 for d in growing)
+    assert m.table().count("GROWING") == len(growing)
+    assert "GROWING" not in gr.modes(gr.linearize(airtrans_params)).table()
+
 # -- the result objects and their JSON ------------------------------------------
 UNDAMPED_OSC = {"mode", "kind", "frequency_hz", "omega_bar", "shape"}
 UNDAMPED_REAL = {"mode", "kind", "rate_1_s", "shape"}

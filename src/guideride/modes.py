@@ -8,8 +8,11 @@ reads it (X/x*, theta r/(n x*), psi d2/x*), scaled so that the component of
 largest magnitude is +1 (on a tie within 1e-6, the first in state order).
 
 Damped modes are the eigenvalues of A (eq. 21): for each complex pair the
-damped frequency |Im lambda| and the damping ratio |Re lambda| / |lambda|.
-Real eigenvalues are reported as rates.
+damped frequency |Im lambda| and the damping ratio -Re lambda / |lambda|,
+which is |Re lambda| / |lambda| for a decaying mode (every mode of the
+report's vehicle) and **negative** for a growing one, so that an unstable
+vehicle (e.g. b_w = 0) is never shown as damped. Real eigenvalues are
+reported as rates.
 """
 
 from __future__ import annotations
@@ -88,7 +91,8 @@ class DampedMode:
     omega_bar : float
         |Im lambda| / w* [-].
     damping_ratio : float
-        |Re lambda| / |lambda| [-].
+        ``-Re lambda / |lambda|`` [-]: ``|Re lambda| / |lambda|`` for a decaying
+        mode, negative for a growing (unstable) one.
     rate_1_s : float
         For a real eigenvalue, lambda itself [1/s] (negative is decaying).
     eigenvalue : complex
@@ -219,10 +223,12 @@ class Modes:
         lines += [head, "-" * len(head)]
         for m in self.damped:
             if m.kind == "oscillatory":
+                grows = "  GROWING (unstable)" if m.damping_ratio < 0 else ""
                 lines.append(f"{m.mode:4d} {m.omega_bar:8.4f} {m.frequency_hz:9.3f} "
-                             f"{m.damping_ratio:8.4f}")
+                             f"{m.damping_ratio:8.4f}{grows}")
             else:
-                lines.append(f"{m.mode:4d} {'real':>8} {'rate':>9} {m.rate_1_s:8.4f} 1/s")
+                grows = "  GROWING (unstable)" if m.rate_1_s > 0 else ""
+                lines.append(f"{m.mode:4d} {'real':>8} {'rate':>9} {m.rate_1_s:8.4f} 1/s{grows}")
         return "\n".join(lines)
 
     def __str__(self) -> str:
@@ -312,11 +318,11 @@ def modes(model: LinearModel) -> Modes:
     for x in pairs:
         damped.append(DampedMode(
             mode=len(damped) + 1, kind="oscillatory", frequency_hz=x.imag / (2 * np.pi),
-            omega_bar=x.imag / ws, damping_ratio=abs(x.real) / abs(x), rate_1_s=0.0,
+            omega_bar=x.imag / ws, damping_ratio=-x.real / abs(x), rate_1_s=0.0,
             eigenvalue=x))
     for x in reals:
         damped.append(DampedMode(
             mode=len(damped) + 1, kind="real", frequency_hz=0.0, omega_bar=0.0,
-            damping_ratio=1.0, rate_1_s=x, eigenvalue=complex(x)))
+            damping_ratio=float(-np.sign(x)), rate_1_s=x, eigenvalue=complex(x)))
     shapes = np.array([[m.shape[n] for n in names] for m in undamped]).T
     return Modes(tuple(undamped), tuple(damped), model.dof, tuple(names), ws, shapes)
