@@ -67,6 +67,13 @@ def test_pint_quantity_accepted_and_checked():
     ("0.35 rad", "dimensionless", "without an angle unit"),
     ("2", "angle", None),
     ("2 m", "angle", r"must be an angle"),
+    ("3", "angle", None),
+    ("2 in", "angle", r"^c: must be an angle \[angle\]"),
+    # an angular velocity without its angle unit: named as what it is, not "an angle"
+    ("1 Hz", "angular_velocity",
+     r"^c: must be an angular velocity \[angle/time\] with an angle unit "
+     r"\(e.g. '0.01 rad/s' or '1 deg/s'\), got '1 Hz'$"),
+    ("0.5 /s", "angular_velocity", r"must be an angular velocity \[angle/time\] with"),
     ("3 foo", "length", r"cannot parse '3 foo' as a quantity"),
     ("(", "length", r"cannot parse"),
     ("", "length", r"empty string"),

@@ -80,6 +80,10 @@ DIMENSIONS: dict[str, Dimension] = {
 #: are errors, not silent per-radian readings.
 _ANGLE_POWER = {"angle": 1, "angular_velocity": 1}
 
+#: Examples for the error message of a dimension that needs an angle unit.
+_ANGLE_EXAMPLES = {"angle": "'2 deg' or '0.03 rad'",
+                   "angular_velocity": "'0.01 rad/s' or '1 deg/s'"}
+
 _TWO_PI = 2.0 * math.pi
 
 
@@ -205,8 +209,9 @@ def _convert(name, value, q, dim: Dimension, dimension: str) -> float:
                 f"(e.g. '600 lbf/deg' or '{dim.si}'), got {value!r}",
             )
         if want == 1:
-            raise UnitError(name, f"must be an angle with an angle unit (e.g. '2 deg' or "
-                                  f"'0.03 rad'), got {value!r}")
+            example = _ANGLE_EXAMPLES.get(dimension, "'2 deg' or '0.03 rad'")
+            raise UnitError(name, f"must be {_a(dim.name)} with an angle unit (e.g. "
+                                  f"{example}), got {value!r}")
         raise UnitError(name, f"must be {_a(dim.name)} without an angle unit, got {value!r}")
     return out
 
