@@ -111,6 +111,26 @@ def test_table5_against_printed(fast_report):
     assert abs(u1["diff"]) < 0.02
 
 
+def test_table5_modes_5_6_differences_explained_only_while_the_pair_agrees(monkeypatch):
+    # ERRATA u6 explains mode 6's psi-bar; it must not excuse any other entry of
+    # modes 5-6 whatever its size (it did: every notable mode 5/6 entry was "explained")
+    t = report.table5(gr.airtrans())
+    flags = {(r["mode"], r["quantity"]): r["flag"] for r in t.rows}
+    assert flags[(6, "shape psi")] == "explained"
+    assert [k for k, v in flags.items() if v == "notable"] == []
+    import copy
+
+    rv = copy.deepcopy(report.report_values())
+    m5 = next(m for m in rv["table5"]["modes"] if m["mode"] == 5)
+    m5["shape"][1] = m5["shape_errata"][1] = 0.9        # x_r: 0.07 printed -> 0.9
+    monkeypatch.setattr(report, "report_values", lambda: rv)
+    t = report.table5(gr.airtrans())
+    flags = {(r["mode"], r["quantity"]): r["flag"] for r in t.rows}
+    assert flags[(5, "shape x_r")] == "notable"
+    assert flags[(6, "shape psi")] == "explained"  # ERRATA u6 names this entry itself
+    assert "at most 3 deg" in t.notes[1]
+
+
 def test_tables_6_7_printed_empty_ours_present(fast_report):
     _, res = fast_report
     for n in (6, 7):

@@ -64,6 +64,9 @@ _IN = 0.0254  # [m]
 NOTABLE_REL = 0.01
 #: A mode-shape entry differing by more than this is notable (two decimals printed).
 NOTABLE_SHAPE = 0.02
+#: Largest principal angle [deg] between the printed and computed mode 5-6 pair for
+#: which a differing entry of the pair counts as explained (ERRATA u6; ours: 1.3 deg).
+SUBSPACE_DEG = 3.0
 
 COORDS6 = ("x_f", "x_r", "theta_f", "theta_r", "x_m", "psi")
 
@@ -266,11 +269,16 @@ def table5(p: VehicleParameters) -> Table:
     rows = []
     ours_shapes, printed_shapes = {}, {}
     for pm, um in zip(rv["modes"], m.undamped, strict=True):
-        ours = np.array([um.shape[c] for c in COORDS6])
         ref = pm["shape_errata"] or pm["shape"]
-        ours = _match_sign(ours, ref)
-        ours_shapes[pm["mode"]] = ours
+        ours_shapes[pm["mode"]] = _match_sign(np.array([um.shape[c] for c in COORDS6]), ref)
         printed_shapes[pm["mode"]] = ref
+    # modes 5 and 6 lie 0.3 % apart: compare the pair as a subspace (ERRATA u6)
+    P = np.array([printed_shapes[5], printed_shapes[6]], dtype=float).T
+    Q = np.array([ours_shapes[5], ours_shapes[6]]).T
+    ang = np.degrees(subspace_angles(P, Q))
+    pair_agrees = bool(ang.max() <= SUBSPACE_DEG)
+    for pm, um in zip(rv["modes"], m.undamped, strict=True):
+        ours = ours_shapes[pm["mode"]]
         freqs = [("omega_bar", pm["omega_bar"], um.omega_bar),
                  ("f_hz", pm["f_hz"], um.frequency_hz)]
         if pm.get("f_hz_also_printed") is not None:
@@ -288,17 +296,13 @@ def table5(p: VehicleParameters) -> Table:
                                        (pm["mode"] == 6 and c == "psi")) else None
             flag = "" if diff is None or abs(diff) <= NOTABLE_SHAPE else (
                 "explained" if err else "notable")
-            if pm["mode"] in (5, 6) and flag == "notable":
-                flag = "explained"
+            if pm["mode"] in (5, 6) and flag == "notable" and pair_agrees:
+                flag = "explained"  # an entry off, the pair's subspace right (ERRATA u6)
                 err = "u6"
             rows.append({"mode": pm["mode"], "quantity": f"shape {c}", "printed": printed,
                          "printed_errata": fixed if fixed != printed else None,
                          "ours": float(ours[j]), "rel_diff": None, "diff": diff,
                          "errata": err, "flag": flag})
-    # modes 5 and 6 lie 0.3 % apart: compare the pair as a subspace
-    P = np.array([printed_shapes[5], printed_shapes[6]], dtype=float).T
-    Q = np.array([ours_shapes[5], ours_shapes[6]]).T
-    ang = np.degrees(subspace_angles(P, Q))
     notes = [
         "Frequencies: relative difference; shapes: difference (ours - printed), since many "
         "printed entries are 0.00. Printed shapes are as OCR read them; 'printed_errata' "
@@ -306,7 +310,8 @@ def table5(p: VehicleParameters) -> Table:
         "largest entry is +1, with the overall sign of the printed shape.",
         f"Modes 5-6 (0.3 % apart) compared as a subspace: principal angles "
         f"{ang.max():.2f} deg and {ang.min():.2f} deg between the printed (ERRATA) pair "
-        "and ours.",
+        f"and ours; an entry of modes 5-6 that differs is explained by ERRATA u6 only "
+        f"while the larger angle is at most {SUBSPACE_DEG:g} deg.",
         "Mode 3: OCR lost the first and last entries of u3.",
     ]
     return Table(5, rv["title"], ["mode", "quantity", "printed", "printed_errata", "ours",
