@@ -223,6 +223,19 @@ def test_views_and_export(m6):
     assert ax.get_xscale() == "log" and "Hz" in ax.get_xlabel()
 
 
+def test_channel_names_the_bad_output_or_input(m6):
+    # was tuple.index's "tuple.index(x): x not in tuple", or an IndexError
+    r = frequency_response(m6, [1.0], outputs=("acceleration", "psi"))
+    np.testing.assert_array_equal(r.channel("psi", 3), r.H[:, 1, 3])
+    with pytest.raises(ParameterError, match="output: 'x_m' is not in this response; "
+                                             "allowed: acceleration, psi"):
+        r.channel("x_m")
+    with pytest.raises(ParameterError, match="input: 'u5' .* allowed: u1, u2, u3, u4"):
+        r.channel("psi", "u5")
+    with pytest.raises(ParameterError, match="input: index 4 out of range"):
+        r.channel("psi", 4)
+
+
 # -- sidewall response --------------------------------------------------
 def test_sidewall_uses_guidewheel_spacing_delay(air, m6):
     f = np.geomspace(0.05, 30, 500)

@@ -500,6 +500,15 @@ class FrequencyResponse:
         input : str or int
             Input name (``"u1"``...) or index; default the first.
         """
+        if output is not None and output not in self.outputs:
+            raise ParameterError("output", f"{output!r} is not in this response; allowed: "
+                                 f"{', '.join(self.outputs)}")
+        if isinstance(input, str) and input not in self.inputs:
+            raise ParameterError("input", f"{input!r} is not in this response; allowed: "
+                                 f"{', '.join(self.inputs)}")
+        if not isinstance(input, str) and not -len(self.inputs) <= int(input) < len(self.inputs):
+            raise ParameterError("input", f"index {input!r} out of range for the "
+                                 f"{len(self.inputs)} inputs {', '.join(self.inputs)}")
         o = self.outputs.index(output) if output is not None else 0
         i = self.inputs.index(input) if isinstance(input, str) else int(input)
         return self.H[..., o, i]
