@@ -94,8 +94,14 @@ def test_csv_profile_and_hold(tmp_path):
     ("s_m,left_m,right_m\n0,0,0\n1,nan,0\n", "not finite"),
 ])
 def test_csv_profile_errors(tmp_path, text, match):
-    with pytest.raises(ParameterFileError, match=match):
+    with pytest.raises(ParameterFileError, match=match) as info:
         P.load_profile_csv(_write(tmp_path, text))
+    assert "np." not in str(info.value)  # plain numbers, not numpy reprs
+
+
+def test_sampled_profile_error_shows_plain_numbers():
+    with pytest.raises(ParameterError, match=r"s\[2\] = 1.0 follows s\[1\] = 1.0$"):
+        P.from_arrays(np.array([0.0, 1.0, 1.0]), np.zeros(3), np.zeros(3))
 
 
 def test_csv_missing_file(tmp_path):
@@ -145,6 +151,12 @@ def test_synthesis_errors():
         P.synthesize(omega2(1e-6), 100.0, band=(0.05, 1.0), ds=1.0)
     with pytest.raises(ParameterError, match="psd"):
         P.synthesize(3.0, 100.0)
+    # a coherence function returning NaN is an error, not a NaN profile
+    with pytest.raises(ParameterError, match="coherence"):
+        P.synthesize(omega2(1e-6), 100.0, band=(0.05, 1.0), coherence=lambda n: np.nan * n)
+    for seed in (-1, 1.5, "x", True):
+        with pytest.raises(ParameterError, match=r"^seed: must be a non-negative integer"):
+            P.synthesize(omega2(1e-6), 100.0, band=(0.05, 1.0), seed=seed)
     # a callable P(n) works as well as a Roughness
     w = P.synthesize(lambda n: 1e-6 / n ** 2, 100.0, band=(0.05, 1.0), seed=0)
     w.check_length(100.0 - 0.2)

@@ -187,13 +187,14 @@ class SampledProfile(Profile):
         d = np.diff(s)
         if np.any(d <= 0):
             i = int(np.argmax(d <= 0))
-            raise ParameterError("s", f"must increase strictly; s[{i + 1}] = {s[i + 1]!r} "
-                                      f"follows s[{i}] = {s[i]!r}")
+            raise ParameterError("s", f"must increase strictly; s[{i + 1}] = {float(s[i + 1])!r} "
+                                      f"follows s[{i}] = {float(s[i])!r}")
         object.__setattr__(self, "s", s)
         object.__setattr__(self, "z", z)
         per = float(s[-1] - s[0]) if self.period is None else float(self.period)
         if not per >= s[-1] - s[0] - 1e-12 * abs(s[-1]):
-            raise ParameterError("period", f"must be >= the sampled length {s[-1] - s[0]!r}")
+            raise ParameterError("period", f"must be >= the sampled length "
+                                           f"{float(s[-1] - s[0])!r} m, got {per!r}")
         object.__setattr__(self, "period", per)
 
     @property
@@ -425,14 +426,14 @@ def load_profile_csv(path, *, repeat: bool = False, max_gap_factor: float = 10.0
     if np.any(ds <= 0):
         i = int(np.argmax(ds <= 0))
         raise ParameterFileError(
-            f"{p}: line {i + 3}, column s_m: s must increase strictly; {s[i + 1]!r} follows "
-            f"{s[i]!r}")
+            f"{p}: line {i + 3}, column s_m: s must increase strictly; {float(s[i + 1])!r} "
+            f"follows {float(s[i])!r}")
     med = float(np.median(ds))
     if np.isfinite(max_gap_factor) and np.any(ds > max_gap_factor * med):
         i = int(np.argmax(ds > max_gap_factor * med))
         raise ParameterFileError(
-            f"{p}: line {i + 3}, column s_m: gap in the data between s = {s[i]!r} and "
-            f"{s[i + 1]!r} m ({ds[i]:g} m against a median spacing of {med:g} m; "
+            f"{p}: line {i + 3}, column s_m: gap in the data between s = {float(s[i])!r} and "
+            f"{float(s[i + 1])!r} m ({ds[i]:g} m against a median spacing of {med:g} m; "
             "max_gap_factor sets the limit)")
     name = p.name
     if into_channel:
@@ -509,9 +510,15 @@ def synthesize(psd, length: float, *, band: tuple[float, float] = (0.05, 10.0),
         g2[inb] = np.asarray(coherence(n[inb]), dtype=float)
     else:
         g2 = np.full_like(n, _finite("coherence", coherence))
-    if np.any(g2 < 0) or np.any(g2 > 1):
+    if not np.all((g2 >= 0) & (g2 <= 1)):  # NaN fails too
         raise ParameterError("coherence", f"must lie in [0, 1], got {coherence!r}")
-    rng = np.random.default_rng(seed)
+    if isinstance(seed, bool):
+        raise ParameterError("seed", f"must be a non-negative integer or None, got {seed!r}")
+    try:
+        rng = np.random.default_rng(seed)
+    except (TypeError, ValueError):
+        raise ParameterError("seed", f"must be a non-negative integer or None, got "
+                                     f"{seed!r}") from None
     ph1 = np.exp(2j * np.pi * rng.random(n.size))
     ph2 = np.exp(2j * np.pi * rng.random(n.size))
     X1 = amp * ph1
