@@ -158,6 +158,10 @@ def test_spectrum_unstable_vehicle(capsys, tmp_path):
     (["--roughness", "airtrans-fig11", "--walls", "two", "--coherence", "2"], "[-1, 1]"),
     (["--roughness", "airtrans-fig11", "--freq", "0,1"], "frequencies > 0 Hz"),
     (["--roughness", "airtrans-fig11", "--freq", "2,1"], "strictly increasing"),
+    (["--roughness", "airtrans-fig11", "--roughness-speed", "10"], "temporal (f_hz) roughness "
+     "table only, not 'airtrans-fig11'"),
+    (["--roughness", "omega2", "--roughness-constant", "1e-6", "--roughness-speed", "10"],
+     "table only"),
 ])
 def test_spectrum_bad_input(capsys, argv, msg):
     assert msg in bad(capsys, "spectrum", *argv)

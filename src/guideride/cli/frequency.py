@@ -145,6 +145,9 @@ def frf_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file, freq, 
 def _roughness_from_options(kind: str, constant, rspeed):
     from ..roughness import ROUGHNESS_PRESETS, load_roughness_csv, omega2, omega28
 
+    if rspeed is not None and (kind in ("omega2", "omega2.8") or kind in ROUGHNESS_PRESETS):
+        raise BadInput(f"--roughness-speed applies to a temporal (f_hz) roughness table "
+                       f"only, not {kind!r}")
     if kind in ("omega2", "omega2.8"):
         if constant is None:
             what = "A, e.g. '4.0e-6 ft'" if kind == "omega2" else "K, e.g. '5.7e-5 in^2/ft^1.8'"
