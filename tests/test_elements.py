@@ -267,6 +267,15 @@ def test_toml_tables_from_file_and_errors(tmp_path):
     f.write_text('[guidewheel]\nstroke = "1 lbf"\n')
     with pytest.raises(ParameterError, match="guidewheel.stroke"):
         gr.load_parameters(f)
+    # the equilibrium must sit on the k1 segment: not on the preload kink, not on the stop
+    for text in ('installed_deflection = "0 in"', 'installed_deflection = "1.5 in"',
+                 'stroke = "0.4 in"', 'installed_deflection = "1 in"'):
+        f.write_text(f"[guidewheel]\n{text}\n")
+        with pytest.raises(ParameterError, match="guidewheel.installed_deflection"):
+            gr.load_parameters(f)
+    f.write_text('[guidewheel]\ninstalled_deflection = "1.5 in"\nstroke = "2 in"\n')
+    assert float(L.nonlinear_laws(gr.load_parameters(f))["k1"].slope(0.0)) == pytest.approx(
+        gr.airtrans().k1)
     f.write_text('[tyre]\nmodel = "magic"\n')
     with pytest.raises(ParameterError, match="tyre.model"):
         gr.load_parameters(f)

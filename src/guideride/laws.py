@@ -82,7 +82,8 @@ class GuidewheelParameters:
     contact_stiffness : float
         Stiff contact segment replacing the preload jump [N/m].
     installed_deflection : float
-        Nominal deflection beyond preload on the straight path [m].
+        Nominal deflection beyond preload on the straight path [m]; must lie
+        in ``(0, stroke)`` so that the equilibrium is on the k1 segment.
     stroke : float
         Travel between preload stop and end stop [m].
     stop_stiffness : float
@@ -229,7 +230,7 @@ _TABLES: dict[str, tuple[type, dict[str, _Key]]] = {
     "guidewheel": (GuidewheelParameters, {
         "preload": _Key("force", "nonnegative"),
         "contact_stiffness": _Key("stiffness", "positive"),
-        "installed_deflection": _Key("length", "nonnegative"),
+        "installed_deflection": _Key("length", "positive"),
         "stroke": _Key("length", "positive"),
         "stop_stiffness": _Key("stiffness", "nonnegative"),
     }),
@@ -323,6 +324,14 @@ def _apply_table(lp: LawParameters, tname: str, values, *, source: str) -> LawPa
                 f"{tname}.{k}", f"unknown key{hint} Allowed: {', '.join(keys)}")
         changes[k] = _parse(tname, k, keys[k], v)
     sub = dataclasses.replace(getattr(lp, tname), **changes)
+    if tname == "guidewheel" and not 0 < sub.installed_deflection < sub.stroke:
+        # otherwise the straight-path equilibrium is on the preload kink or the end
+        # stop, not on the k1 segment, and the nonlinear model is not the linear one
+        raise ParameterError(
+            "guidewheel.installed_deflection",
+            f"must lie strictly between 0 and stroke = {sub.stroke!r} m, so that the "
+            "straight-path equilibrium is on the k1 segment (the linear model's); got "
+            f"{sub.installed_deflection!r} m")
     return dataclasses.replace(lp, **{tname: sub})
 
 
