@@ -881,6 +881,7 @@ def _json_default(o):
 
 
 def _clean_nan(obj):
+    """NaN/inf -> None, recursively (JSON has no NaN)."""
     if isinstance(obj, dict):
         return {k: _clean_nan(v) for k, v in obj.items()}
     if isinstance(obj, (list, tuple)):

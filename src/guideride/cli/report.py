@@ -59,17 +59,6 @@ def reproduce_cmd(out_dir, fast, measured_file, calibrate_at, params_file, prese
                f"{s['notable_unexplained']} unexplained differences ({res.seconds:.1f} s)")
 
 
-def _nan_to_none(obj):
-    """JSON has no NaN: unstable cases (NaN) become null."""
-    if isinstance(obj, dict):
-        return {k: _nan_to_none(v) for k, v in obj.items()}
-    if isinstance(obj, (list, tuple)):
-        return [_nan_to_none(v) for v in obj]
-    if isinstance(obj, float) and not math.isfinite(obj):
-        return None
-    return obj
-
-
 def _parse_vary(items) -> dict:
     out = {}
     for item in items:
@@ -200,7 +189,9 @@ def sensitivity_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file
         flat = ds[scalars].to_dataframe().reset_index()
         write_csv(csv_file, [str(c) for c in flat.columns], flat.itertuples(index=False))
     if as_json:
-        echo_json(_nan_to_none(ds.to_dict(data="list")))
+        from ..report import _clean_nan  # JSON has no NaN: unstable cases become null
+
+        echo_json(_clean_nan(ds.to_dict(data="list")))
     elif not csv_file:
         if analysis == "modes":
             flat = ds["f_undamped_hz"].to_dataframe().reset_index().pivot_table(
