@@ -65,9 +65,12 @@ def test_calibration_matches_at_1hz_and_is_labelled(tmp_path):
 
 @pytest.mark.parametrize("header,rows,match", [
     ("freq,psd", [(1, 1)] * 10, "unknown header"),
-    ("f_hz,psd_m2_s4_per_hz", [(1, 1), (1, 1)] * 5, "increasing"),
-    ("f_hz,psd_m2_s4_per_hz", [(i + 1, -1) for i in range(10)], ">= 0"),
-    ("f_hz,psd_m2_s4_per_hz", [(i, 1) for i in range(10)], "> 0"),
+    ("f_hz,psd_m2_s4_per_hz", [(1, 1), (1, 1)] * 5, "increasing; data row 2 \\(1 Hz\\)"),
+    ("f_hz,psd_m2_s4_per_hz", [(i + 1, -1 if i == 3 else 1) for i in range(10)],
+     ">= 0, got -1 in data row 4 \\(4 Hz\\)"),
+    ("f_hz,psd_m2_s4_per_hz", [(i, 1) for i in range(10)], "> 0 Hz, got 0 in data row 1"),
+    ("t_s,a_m_s2", [(0, 0), (1, 0), (1, 0), (2, 0), (3, 0), (4, 0), (5, 0), (6, 0)],
+     "sample 3 \\(1 s\\) follows 1 s"),
     ("t_s,a_m_s2", [(0, 0), (1, 0), (3, 0), (4, 0), (5, 0), (6, 0), (7, 0), (8, 0)],
      "uniformly"),
     ("f_hz,psd_m2_s4_per_hz", [(1, 1)], "at least 8"),
@@ -90,3 +93,13 @@ def test_calibration_outside_range(tmp_path):
     m = load_measured(_write(tmp_path / "s.csv", "f_hz,psd_m2_s4_per_hz", (f, f)))
     with pytest.raises(ParameterError, match="outside"):
         calibrate(m, f, f, at_hz=1.0)
+
+
+def test_spreadsheet_bom_is_not_part_of_the_header(tmp_path):
+    # Excel's "CSV UTF-8" starts with a byte-order mark; it read as an unknown header
+    path = tmp_path / "excel.csv"
+    f = np.logspace(-1, 1, 10)
+    path.write_bytes(b"\xef\xbb\xbf" + ("f_hz,psd_m2_s4_per_hz\n" + "".join(
+        f"{x!r},1e-3\n" for x in f.tolist())).encode())
+    m = load_measured(path)
+    np.testing.assert_allclose(m.f_hz, f)

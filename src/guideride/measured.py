@@ -78,7 +78,7 @@ class MeasuredSpectrum:
 
 def _read_columns(path: Path) -> tuple[tuple[str, str], np.ndarray]:
     try:
-        text = path.read_text(encoding="utf-8")
+        text = path.read_text(encoding="utf-8-sig")  # a spreadsheet's BOM is not a header
     except OSError as exc:
         raise ParameterError("measured", f"cannot read {str(path)!r}: {exc.strerror}") from None
     rows = [r for r in csv.reader(text.splitlines()) if r and not r[0].lstrip().startswith("#")]
@@ -133,7 +133,9 @@ def welch_psd(t_s, a_m_s2, *, segment_s: float | None = None) -> tuple[np.ndarra
     a = np.asarray(a_m_s2, dtype=float)
     dt = np.diff(t)
     if np.any(dt <= 0):
-        raise ParameterError("t_s", "time must be strictly increasing")
+        i = int(np.flatnonzero(dt <= 0)[0])
+        raise ParameterError("t_s", f"time must be strictly increasing; sample {i + 2} "
+                             f"({t[i + 1]:g} s) follows {t[i]:g} s")
     step = float(np.median(dt))
     if np.max(np.abs(dt - step)) > 1e-6 * step + 1e-12:
         raise ParameterError("t_s", f"time must be uniformly sampled (step {step:g} s); "
@@ -176,12 +178,18 @@ def load_measured(path, *, label: str | None = None,
     if header == SPECTRUM_HEADER:
         f, p = d[:, 0], d[:, 1]
         if np.any(f <= 0):
-            raise ParameterError("f_hz", f"{str(path)!r}: frequencies must be > 0 Hz")
+            i = int(np.flatnonzero(f <= 0)[0])
+            raise ParameterError("f_hz", f"{str(path)!r}: frequencies must be > 0 Hz, got "
+                                 f"{f[i]:g} in data row {i + 1}")
         if np.any(np.diff(f) <= 0):
+            i = int(np.flatnonzero(np.diff(f) <= 0)[0])
             raise ParameterError("f_hz", f"{str(path)!r}: frequencies must be strictly "
-                                 "increasing")
+                                 f"increasing; data row {i + 2} ({f[i + 1]:g} Hz) follows "
+                                 f"{f[i]:g} Hz")
         if np.any(p < 0):
-            raise ParameterError("psd_m2_s4_per_hz", f"{str(path)!r}: PSD must be >= 0")
+            i = int(np.flatnonzero(p < 0)[0])
+            raise ParameterError("psd_m2_s4_per_hz", f"{str(path)!r}: PSD must be >= 0, got "
+                                 f"{p[i]:g} in data row {i + 1} ({f[i]:g} Hz)")
         return MeasuredSpectrum(f, p, label, "spectrum")
     f, p = welch_psd(d[:, 0], d[:, 1], segment_s=segment_s)
     return MeasuredSpectrum(f, p, label, "welch")
