@@ -26,7 +26,10 @@ def test_simulate_csv_matches_api(capsys, tmp_path):
     assert rc == 0, err
     lines = f.read_text().splitlines()
     head = lines[0].split(",")
-    assert head[:3] == ["t_s", "y_m_s2", "x_f_m"] and "psi_rad" in head
+    # issue 4: t_s first, then y_m_s2, then the states in SI
+    assert head[:14] == ["t_s", "y_m_s2", "x_f_m", "x_r_m", "theta_f_rad", "theta_r_rad",
+                         "x_m_m", "psi_rad", "x_f_dot_m_s", "x_r_dot_m_s", "theta_f_dot_rad_s",
+                         "theta_r_dot_rad_s", "x_m_dot_m_s", "psi_dot_rad_s"]
     data = np.loadtxt(f, delimiter=",", skiprows=1)
     th = gr.simulate(gr.nonlinear_model(gr.airtrans()), gr.profiles.step(0.25 * IN),
                      duration=0.5, dt=1e-4, save_dt=1e-3)
@@ -92,6 +95,9 @@ def test_simulate_profile_file(capsys, tmp_path):
     (["--duration", "1", "--input", "roughness", "--roughness", "nothing"], "--roughness"),
     (["--duration", "1", "--input", "roughness", "--band", "1"], "--band"),
     (["--duration", "1", "--amplitude", "1 kg"], "amplitude"),
+    (["--duration", "1", "--input", "roughness", "--seed", "-1"], "seed"),
+    (["--duration", "1", "--input", "bump", "--wavelength", "0"], "--wavelength"),
+    (["--duration", "1", "--input", "sine", "--wavelength", "-2 m"], "--wavelength"),
 ])
 def test_simulate_bad_input(capsys, tmp_path, monkeypatch, argv, word):
     monkeypatch.chdir(tmp_path)
@@ -127,3 +133,20 @@ def test_params_prints_law_tables_and_reads_back(capsys, tmp_path):
     f.write_text(out2)
     rc, out3, err = run(capsys, "params", "--params", str(f))
     assert out3 == out2
+
+
+def test_simulate_warns_on_stderr(capsys, tmp_path):
+    """Warnings go to stderr, the JSON on stdout stays clean: an unstable vehicle
+    (b_w = 0: modes 5/6 grow), and a linear run that cannot honour the law tables."""
+    f = tmp_path / "bw0.toml"
+    f.write_text("[vehicle]\nb_w = 0\n")
+    rc, out, err = run(capsys, "simulate", "--params", str(f), "--duration", "0.2", "--json")
+    assert rc == 0 and "unstable" in err and json.loads(out)["model"] == "nonlinear"
+    f.write_text('[guideway]\ngap = "0.6 in"\n')
+    rc, out, err = run(capsys, "simulate", "--params", str(f), "--duration", "0.2", "--json")
+    assert rc == 0 and err == ""  # a floating guidebar is neutral, not unstable
+    rc, out, err = run(capsys, "simulate", "--params", str(f), "--model", "linear",
+                       "--duration", "0.2", "--json")
+    assert rc == 0 and "nonlinear only" in err and json.loads(out)["model"] == "linear"
+    rc, out, err = run(capsys, "simulate", "--duration", "0.2", "--json")
+    assert rc == 0 and err == ""

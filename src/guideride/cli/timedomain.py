@@ -26,9 +26,8 @@ from pathlib import Path
 import click
 import numpy as np
 
-from ..errors import GuiderideError
 from . import cli
-from ._common import BadInput, echo_json, quantity, resolve_vehicle, shared
+from ._common import BadInput, echo_json, quantity, resolve_vehicle, shared, warn
 
 INPUTS = ("step", "bump", "sine", "roughness")
 
@@ -90,7 +89,7 @@ def simulate_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file, m
     """Time history of the lateral acceleration and the states for wall profiles
     (the report's Runge-Kutta solution, Figure 5)."""
     from .. import profiles as pr
-    from ..laws import nonlinear_model
+    from ..laws import DEFAULT_LAWS, law_parameters, nonlinear_model
     from ..model import linearize
     from ..simulate import simulate
 
@@ -104,6 +103,9 @@ def simulate_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file, m
     sdt = None if save_dt is None else quantity("save_dt", save_dt, "time")
     A = quantity("amplitude", amplitude, "length")
     lam = quantity("wavelength", wavelength, "length")
+    if input_kind in ("bump", "sine") and not lam > 0:
+        raise BadInput(f"--wavelength: must be > 0 m for --input {input_kind}, got "
+                       f"{wavelength!r}")
     if input_kind == "step":
         prof = pr.step(A, walls=walls)
     elif input_kind == "bump":
@@ -125,6 +127,15 @@ def simulate_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file, m
         prof = pr.load_profile_csv(path, repeat=repeat)
     d = int(dof)
     model = linearize(p, d) if model_kind == "linear" else nonlinear_model(p, d)
+    if model_kind == "linear" and law_parameters(p) != DEFAULT_LAWS:
+        warn("--model linear is the linearisation at the straight-path equilibrium (eq. 18); "
+             "the element-law tables of the parameter file ([guidewheel] ... [guideway]: gap, "
+             "curve radius, stops) apply to --model nonlinear only")
+    poles = (model if model_kind == "linear" else model.linearize()).poles()
+    lam_max = max(poles, key=lambda z: z.real)
+    if lam_max.real > 1e-6 * np.max(np.abs(poles)):  # growing; a floating guidebar's 0 is not
+        warn(f"the {model_kind} model is unstable at the straight-path equilibrium "
+             f"(eigenvalue {lam_max.real:.4g}{lam_max.imag:+.4g}j 1/s): the response grows")
     th = simulate(model, prof, duration=T, dt=dtv, method=method, save_dt=sdt)
     if csv_file:
         th.to_csv(csv_file)
@@ -169,5 +180,3 @@ def _plot(th, path):
         plt.close(fig)
     atomic_write(path, buf.getvalue())
 
-
-_ = GuiderideError
