@@ -25,7 +25,6 @@ SI and a string is parsed with pint (see :mod:`guideride.units`).
 
 from __future__ import annotations
 
-import dataclasses
 import difflib
 import math
 import numbers
@@ -518,5 +517,3 @@ __all__ = [
     "dumps_toml",
     "resolve",
 ]
-
-_ = dataclasses  # re-exported helpers may use dataclasses.replace
