@@ -381,3 +381,26 @@ def test_symmetric_vehicles_have_exact_delay_zeros(p, dof):
     fk = (np.arange(0, 10) + 0.5) / p.tau
     G = sidewall_response(m, fk, method="direct").G[:, 0]
     assert np.abs(G).max() <= 1e-10 * np.abs(sidewall_response(m, f).G).max()
+
+
+def test_sidewall_plot_readable(m6):
+    # |G1| had |G|'s colour, and one dotted line per anti-phase frequency up to
+    # the band's end (140 of them to 100 Hz) buried the curve
+    import matplotlib.colors as mcolors
+
+    r = sidewall_response(m6.with_ell(0.0), log_band(0.1, 100.0, 400))
+    ax = r.plot(components=True)
+    lines = {ln.get_label(): ln for ln in ax.get_lines()}
+    colors = {k: mcolors.to_hex(lines[k].get_color()) for k in lines if k.startswith("|G")}
+    assert len(colors) == 3 and len(set(colors.values())) == 3
+    marks = [ln for ln in ax.get_lines() if ln.get_linestyle() == ":"]
+    assert 0 < len(marks) <= 12
+    assert ax.get_xscale() == ax.get_yscale() == "log"
+    assert "Hz" in ax.get_xlabel() and "(m/s$^2$)/m" in ax.get_ylabel()
+    batch = sidewall_response([m6, m6], [1.0, 2.0])
+    with pytest.raises(ParameterError, match="batch_index: this result is a batch"):
+        batch.plot()
+    batch.plot(batch_index=1)
+    import matplotlib.pyplot as plt
+
+    plt.close("all")

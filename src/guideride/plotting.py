@@ -60,9 +60,17 @@ def _positive(f, y):
 def _pick(arr, batch_index, batch_shape):
     if batch_shape:
         if batch_index is None:
-            raise ValueError("batch_index: this response is a batch; give the vehicle index")
+            from .errors import ParameterError
+
+            raise ParameterError("batch_index", f"this result is a batch of shape "
+                                 f"{tuple(batch_shape)}; give the vehicle index to plot")
         return arr[batch_index]
     return arr
+
+
+#: At most this many anti-phase frequencies (k + 1/2)/tau are marked on a |G| plot
+#: (above a few hertz they are too dense to read).
+MAX_DELAY_MARKS = 12
 
 
 def plot_frf(resp, ax=None, *, output: str | None = None, inputs=None, batch_index=None,
@@ -108,7 +116,8 @@ def plot_sidewall(resp, ax=None, *, output: str | None = None, batch_index=None,
         Also draw |G1| and |G3|.
     mark_delay : bool
         Mark the anti-phase frequencies (k + 1/2)/tau (dotted), where the
-        front and rear inputs of one wall are 180 degrees apart.
+        front and rear inputs of one wall are 180 degrees apart (the first
+        :data:`MAX_DELAY_MARKS` in the plotted band).
     label : str, optional
         Legend label of |G|.
     """
@@ -121,13 +130,15 @@ def plot_sidewall(resp, ax=None, *, output: str | None = None, batch_index=None,
     ax.plot(f, y, label=lab, color="C0")
     if components and resp.components is not None:
         H = _pick(resp.components.H, batch_index, resp.batch_shape)[..., o, :]
-        for i, name in ((0, "|G1|"), (2, "|G3|")):
+        # own colours (|G| is C0), and |G3| dashed over a solid |G1|: at ell = 0 a
+        # symmetric vehicle has G3 = G1 and the two must both stay visible
+        for i, name, color, ls in ((0, "|G1|", "C1", "-"), (2, "|G3|", "C2", "--")):
             ff, yy = _positive(resp.f_hz, np.abs(H[:, i]))
-            ax.plot(ff, yy, lw=0.8, ls="--", label=name)
+            ax.plot(ff, yy, lw=0.9, ls=ls, color=color, label=name)
     if mark_delay and f.size:
         k = np.arange(0, int(f.max() * tau) + 1)
         fk = (k + 0.5) / tau
-        for x in fk[(fk >= f.min()) & (fk <= f.max())]:
+        for x in fk[(fk >= f.min()) & (fk <= f.max())][:MAX_DELAY_MARKS]:
             ax.axvline(x, color="0.6", lw=0.5, ls=":")
     unit = _PHYS.get(resp.units[o], resp.units[o])
     _loglog_style(ax, f"|G| of {resp.outputs[o]} per wall displacement [{unit}]", title)
