@@ -153,6 +153,13 @@ class Hinge:
             raise ValueError(f"Hinge: width must be > 0, got {self.width}")
 
     def force(self, s):
+        """The hinge-form force ``F(s)`` [element unit], vectorised.
+
+        Parameters
+        ----------
+        s : array_like
+            The element's argument [m, rad or rad/s].
+        """
         s = np.asarray(s, dtype=float)
         f = self.k0 * s
         for b, d in zip(self.breaks, self.dk, strict=True):
@@ -162,6 +169,14 @@ class Hinge:
         return f
 
     def slope(self, s=0.0):
+        """The exact slope ``dF/ds`` [element unit per unit of s]; at a break the
+        slope beyond it.
+
+        Parameters
+        ----------
+        s : array_like
+            The element's argument [m, rad or rad/s].
+        """
         s = np.asarray(s, dtype=float)
         k = np.full_like(s, self.k0)
         for b, d in zip(self.breaks, self.dk, strict=True):
@@ -317,7 +332,13 @@ class GuidewheelLaw(HingeLaw):
         return self.contact_closure + self.installed_deflection - self.gap
 
     def contact_force(self, closure):
-        """The physical wheel force ``F(c)`` of Figure 2 [N] (>= 0)."""
+        """The physical wheel force ``F(c)`` of Figure 2 [N] (>= 0).
+
+        Parameters
+        ----------
+        closure : array_like
+            The wall's approach towards the guidebar from first contact [m].
+        """
         c = np.asarray(closure, dtype=float)
         cp, L = self.contact_closure, self.stroke
         return (self.contact_stiffness * (_relu(c) - _relu(c - cp))
@@ -330,11 +351,23 @@ class GuidewheelLaw(HingeLaw):
         return float(self.contact_force(self.nominal_closure))
 
     def wheel_force(self, s):
-        """Contact force of a wheel whose element argument is ``s`` [N]."""
+        """Contact force of a wheel whose element argument is ``s`` [N].
+
+        Parameters
+        ----------
+        s : array_like
+            The element argument of eq. (1)-(2), ``u1 - x_f`` or ``x_f - u2`` [m].
+        """
         return self.contact_force(self.nominal_closure - np.asarray(s, dtype=float))
 
     def in_contact(self, s):
-        """True where the wheel touches its wall (closure > 0)."""
+        """True where the wheel touches its wall (closure > 0).
+
+        Parameters
+        ----------
+        s : array_like
+            The element argument of eq. (1)-(2), ``u1 - x_f`` or ``x_f - u2`` [m].
+        """
         return self.nominal_closure - np.asarray(s, dtype=float) > 0.0
 
 
@@ -475,6 +508,11 @@ class FrictionDamperLaw(HingeLaw):
 
 def hinge_of(law: ElementLaw) -> Hinge:
     """The compiled hinge form of a law (LinearLaw or a :class:`HingeLaw`).
+
+    Parameters
+    ----------
+    law : ElementLaw
+        The law.
 
     Raises
     ------

@@ -99,7 +99,15 @@ class GuidewheelParameters:
 
 @dataclass(frozen=True)
 class GuidebarStopParameters:
-    """K2, Figure 3: free band and stop stiffness [m, N/m]."""
+    """K2, Figure 3 (see :class:`guideride.elements.DeadbandLaw`).
+
+    Attributes
+    ----------
+    free_travel : float
+        Half-width of the free band [m] (report: 1.75 in).
+    stop_stiffness : float
+        Stiffness added beyond the band [N/m].
+    """
 
     free_travel: float = 1.75 * _IN
     stop_stiffness: float = 10_000.0 * _LBF / _IN
@@ -107,7 +115,15 @@ class GuidebarStopParameters:
 
 @dataclass(frozen=True)
 class FunkSpringParameters:
-    """K4, Figure 4: break point [m] and large-deflection stiffness ratio [-]."""
+    """K4, Figure 4 (see :class:`guideride.elements.TwoRateLaw`).
+
+    Attributes
+    ----------
+    breakpoint : float
+        Deflection ``r2 (theta_f + theta_r)`` where the stiffness drops [m].
+    soft_ratio : float
+        Large-deflection stiffness as a fraction of ``k4`` [-].
+    """
 
     breakpoint: float = 0.125 * _IN
     soft_ratio: float = 0.5
@@ -115,7 +131,19 @@ class FunkSpringParameters:
 
 @dataclass(frozen=True)
 class TyreParameters:
-    """C and C_t: model, saturation angles [rad], relaxation length [m]."""
+    """C and C_t (see :class:`guideride.elements.SaturatingLaw`).
+
+    Attributes
+    ----------
+    model : {"linear", "saturating"}
+        Linear in slip angle (eq. 17) or ``tanh`` saturating.
+    saturation_angle : float
+        Slip angle scale of the force saturation [rad].
+    torque_saturation_angle : float
+        Slip angle scale of the aligning torque saturation [rad].
+    relaxation_length : float
+        Tyre relaxation length [m]; 0 = the quasi-static tyre.
+    """
 
     model: str = "linear"
     saturation_angle: float = 5.0 * _DEG
@@ -125,7 +153,15 @@ class TyreParameters:
 
 @dataclass(frozen=True)
 class DamperParameters:
-    """B_w: Coulomb friction torque [N m] and its smoothing velocity [rad/s]."""
+    """B_w (see :class:`guideride.elements.FrictionDamperLaw`).
+
+    Attributes
+    ----------
+    coulomb_torque : float
+        Coulomb friction torque ``T_c`` [N m]; 0 = off.
+    friction_velocity : float
+        ``tanh`` smoothing velocity ``w_s`` [rad/s].
+    """
 
     coulomb_torque: float = 0.0
     friction_velocity: float = 0.01
@@ -427,6 +463,11 @@ def curve_force(params: VehicleParameters) -> np.ndarray:
     the order of eqs. (1)-(6); zero on a straight guideway. The kinematic
     steer that the curve also asks of the wheels is not modelled (the report's
     model is for straight paths; Part II assumption 2).
+
+    Parameters
+    ----------
+    params : VehicleParameters
+        The vehicle (its masses, ``V`` and ``[guideway] curve_radius``).
     """
     R = law_parameters(params).guideway.curve_radius
     if math.isinf(R):

@@ -72,11 +72,24 @@ class Profile:
         raise NotImplementedError
 
     def discontinuities_until(self, s_end: float) -> np.ndarray:
-        """Jump locations up to ``s_end`` [m] (periodic ones repeated)."""
+        """Jump locations up to ``s_end`` [m] (periodic ones repeated).
+
+        Parameters
+        ----------
+        s_end : float
+            Last distance of interest [m].
+        """
         d = np.asarray(self.discontinuities, dtype=float)
         return d[d <= s_end]
 
     def scaled(self, k: float) -> Profile:
+        """This profile times ``k``.
+
+        Parameters
+        ----------
+        k : float
+            Factor [-] (``-1`` mirrors a wall).
+        """
         return ScaledProfile(self, float(k))
 
 
@@ -90,7 +103,15 @@ class ZeroProfile(Profile):
 
 @dataclass(frozen=True)
 class ScaledProfile(Profile):
-    """``k * base(s)``."""
+    """``k * base(s)``.
+
+    Parameters
+    ----------
+    base : Profile
+        The profile scaled.
+    k : float
+        Factor [-].
+    """
 
     base: Profile
     k: float
@@ -111,12 +132,27 @@ class ScaledProfile(Profile):
         return self.base.repeat
 
     def discontinuities_until(self, s_end):
+        """The base profile's jumps up to ``s_end`` [m].
+
+        Parameters
+        ----------
+        s_end : float
+            Last distance of interest [m].
+        """
         return self.base.discontinuities_until(s_end)
 
 
 @dataclass(frozen=True)
 class StepProfile(Profile):
-    """A step of ``amplitude`` [m] at ``s = at`` [m]: 0 before, ``amplitude`` from ``at`` on."""
+    """A step: 0 before ``s = at``, ``amplitude`` from ``at`` on.
+
+    Parameters
+    ----------
+    amplitude : float
+        Step height [m], positive left.
+    at : float
+        Where the step is [m].
+    """
 
     amplitude: float
     at: float = 0.0
@@ -133,7 +169,17 @@ class StepProfile(Profile):
 
 @dataclass(frozen=True)
 class BumpProfile(Profile):
-    """A (1 - cos) bump of height ``amplitude`` [m] and ``length`` [m] from ``at`` [m]."""
+    """A (1 - cos) bump, zero outside ``[at, at + length]``.
+
+    Parameters
+    ----------
+    amplitude : float
+        Bump height [m], positive left.
+    length : float
+        Bump length [m] (> 0).
+    at : float
+        Where the bump starts [m].
+    """
 
     amplitude: float
     length: float
@@ -148,7 +194,19 @@ class BumpProfile(Profile):
 @dataclass(frozen=True)
 class SineProfile(Profile):
     """``amplitude sin(2 pi (s - start)/wavelength + phase)`` for ``s >= start``,
-    holding its first value before."""
+    holding its first value before.
+
+    Parameters
+    ----------
+    amplitude : float
+        Amplitude [m], positive left.
+    wavelength : float
+        Wavelength [m] (> 0).
+    phase : float
+        Phase at ``s = start`` [rad].
+    start : float
+        Where the wave starts [m].
+    """
 
     amplitude: float
     wavelength: float
@@ -168,6 +226,20 @@ class SampledProfile(Profile):
     Before the first sample it holds the first value; beyond the last it
     holds the last value, or with ``repeat`` repeats with the period
     ``period`` [m] (default ``s[-1] - s[0]``).
+
+    Parameters
+    ----------
+    s : array_like
+        Distance along the guideway [m], strictly increasing, at least 2 samples.
+    z : array_like
+        Wall displacement at ``s`` [m], positive left.
+    repeat : bool
+        Repeat beyond the last sample.
+    period : float, optional
+        Repeat period [m], >= ``s[-1] - s[0]``; longer periods close the gap
+        to the first sample by a straight line.
+    name : str
+        A label.
     """
 
     s: np.ndarray
@@ -216,6 +288,13 @@ class SampledProfile(Profile):
         return np.interp(s, self.s, self.z)
 
     def discontinuities_until(self, s_end):
+        """Where a repeated profile jumps back to its first value, up to ``s_end`` [m].
+
+        Parameters
+        ----------
+        s_end : float
+            Last distance of interest [m].
+        """
         # repeating with a jump from the last to the first value
         if (self.repeat and self.period == self.s[-1] - self.s[0]
                 and self.z[-1] != self.z[0]):
@@ -262,7 +341,17 @@ class WallProfiles:
                          self.left(sr, side), self.right(sr, side)], axis=-1)
 
     def input_jumps(self, V: float, d1: float, t_end: float) -> np.ndarray:
-        """Times [s] in ``(0, t_end)`` where an input jumps (front and rear)."""
+        """Times [s] in ``(0, t_end)`` where an input jumps (front and rear).
+
+        Parameters
+        ----------
+        V : float
+            Speed [m/s].
+        d1 : float
+            Half the guidewheel spacing [m] (the rear lags ``2 d1 / V``).
+        t_end : float
+            End of the run [s].
+        """
         s_end = V * t_end
         d = []
         for p in (self.left, self.right):
@@ -274,6 +363,11 @@ class WallProfiles:
 
     def check_length(self, distance: float) -> None:
         """Raise when a finite, non-repeating profile ends before ``distance`` [m].
+
+        Parameters
+        ----------
+        distance : float
+            The distance the front guidewheels travel, ``V x duration`` [m].
 
         Raises
         ------
@@ -308,6 +402,16 @@ def step(amplitude: float, *, at: float = 0.0, walls: str = "both") -> WallProfi
     With ``walls="both"`` the guideway shifts left by ``amplitude``
     (``u1 = u2 = amplitude`` once passed). The front guidewheels meet it at
     ``t = at/V``, the rear ones ``2 d1 / V`` later.
+
+    Parameters
+    ----------
+    amplitude : float
+        Step height [m], positive left.
+    at : float
+        Where the step is [m].
+    walls : {"both", "left", "right", "narrow", "widen"}
+        Which walls carry the shape (module notes); ``"both"`` is a lateral
+        shift of the guideway (``u1 = u2``).
     """
     A = _finite("amplitude", amplitude)
     return _walls(StepProfile(A, _finite("at", at)), walls, f"step {A:g} m")
@@ -315,7 +419,20 @@ def step(amplitude: float, *, at: float = 0.0, walls: str = "both") -> WallProfi
 
 def bump(amplitude: float, length: float, *, at: float = 0.0,
          walls: str = "both") -> WallProfiles:
-    """A (1 - cos) bump of height ``amplitude`` [m] over ``length`` [m] from ``at`` [m]."""
+    """A (1 - cos) bump of height ``amplitude`` over ``length`` from ``at``.
+
+    Parameters
+    ----------
+    amplitude : float
+        Bump height [m], positive left.
+    length : float
+        Bump length [m] (> 0).
+    at : float
+        Where the bump starts [m].
+    walls : {"both", "left", "right", "narrow", "widen"}
+        Which walls carry the shape (module notes); ``"both"`` is a lateral
+        shift of the guideway (``u1 = u2``).
+    """
     A = _finite("amplitude", amplitude)
     L = _finite("length", length)
     if not L > 0:
@@ -325,7 +442,20 @@ def bump(amplitude: float, length: float, *, at: float = 0.0,
 
 def sine(amplitude: float, wavelength: float, *, phase: float = 0.0,
          walls: str = "both") -> WallProfiles:
-    """A sine wave ``amplitude sin(2 pi s / wavelength + phase)`` [m] from ``s = 0``."""
+    """A sine wave ``amplitude sin(2 pi s / wavelength + phase)`` from ``s = 0``.
+
+    Parameters
+    ----------
+    amplitude : float
+        Amplitude [m], positive left.
+    wavelength : float
+        Wavelength [m] (> 0).
+    phase : float
+        Phase at ``s = 0`` [rad].
+    walls : {"both", "left", "right", "narrow", "widen"}
+        Which walls carry the shape (module notes); ``"both"`` is a lateral
+        shift of the guideway (``u1 = u2``).
+    """
     A = _finite("amplitude", amplitude)
     lam = _finite("wavelength", wavelength)
     if not lam > 0:
@@ -335,7 +465,19 @@ def sine(amplitude: float, wavelength: float, *, phase: float = 0.0,
 
 
 def from_arrays(s, left, right, *, repeat: bool = False, name: str = "sampled") -> WallProfiles:
-    """Wall profiles from samples ``s`` [m], ``left``, ``right`` [m] (package convention)."""
+    """Wall profiles from samples (package convention: positive left for both walls).
+
+    Parameters
+    ----------
+    s : array_like
+        Distance along the guideway [m], strictly increasing.
+    left, right : array_like
+        Wall displacements at ``s`` [m], positive left.
+    repeat : bool
+        Repeat beyond the last sample.
+    name : str
+        A label.
+    """
     return WallProfiles(SampledProfile(s, left, repeat=repeat, name=name),
                         SampledProfile(s, right, repeat=repeat, name=name), name=name)
 
@@ -356,6 +498,10 @@ def from_into_channel(s, left_into, right_into, *, repeat: bool = False,
         Distance along the guideway [m], strictly increasing.
     left_into, right_into : array_like
         Wall surfaces, positive into the channel [m].
+    repeat : bool
+        Repeat beyond the last sample.
+    name : str
+        A label.
     """
     return from_arrays(s, -np.asarray(left_into, dtype=float),
                        np.asarray(right_into, dtype=float), repeat=repeat, name=name)
@@ -472,6 +618,8 @@ def synthesize(psd, length: float, *, band: tuple[float, float] = (0.05, 10.0),
         Random seed (``numpy.random.default_rng``).
     repeat : bool
         Repeat (periodically) beyond ``length``.
+    name : str, optional
+        A label; default names the PSD and the seed.
     """
     P = getattr(psd, "psd_spatial", psd)
     if not callable(P):
