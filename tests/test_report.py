@@ -76,6 +76,15 @@ def test_report_is_readable_like_any_new_directory(fast_report):
         assert p.stat().st_mode & 0o777 == want, p
 
 
+def test_no_numbers_notes_say_each_thing_once(fast_report):
+    # "Figures 5-19 are curves without tables" was printed twice
+    out, _ = fast_report
+    notes = json.loads((out / "results.json").read_text())["notes"]
+    sentences = [x.strip() for n in notes for x in n.split(". ") if x.strip()]
+    assert len(sentences) == len(set(sentences))
+    assert any("Figures 2-4" in n for n in notes) and any("Healey" in n for n in notes)
+
+
 def test_results_json_tables(fast_report):
     out, _ = fast_report
     r = json.loads((out / "results.json").read_text())

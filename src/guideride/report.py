@@ -1022,8 +1022,8 @@ def reproduce(out_dir, *, fast: bool = False, measured=None,
         notes = [report_values()["errata"]["figures-2-4"],
                  report_values()["errata"]["measured"] + " Figures 11-12 show the "
                  "prediction only; use --measured FILE.csv to overlay a measurement.",
-                 "Figures 5-19 are curves without tables: ours are given as data "
-                 "(data/figureNN.csv) but there are no printed numbers to compare."]
+                 "Ours are given as data (data/figureNN.csv) beside each PNG; there are "
+                 "no printed numbers to compare them with."]
         figs = [f for f, _ in figures]
         results = {"summary": summary,
                    "tables": {str(t.number): t.to_dict() for t in tables if t.number},
