@@ -141,13 +141,18 @@ def test_all_linear_laws_equal_linear_model(p, dof):
                                atol=1e-12 * np.max(np.abs(a.states)))
 
 
-def test_small_amplitude_nonlinear_equals_linear(p):
+@pytest.mark.parametrize("dof", [6, 4])
+def test_small_amplitude_nonlinear_equals_linear(p, dof):
     """No law leaves its linear range (friction off): the default nonlinear model
-    is the linear one to round-off."""
+    is the linear one to round-off, states and guidewheel forces included."""
     prof = P.sine(0.02 * IN, 3.0)
-    a = simulate(gr.linearize(p, 6), prof, duration=1.0, dt=1e-4, save_dt=1e-3)
-    b = simulate(L.nonlinear_model(p, 6), prof, duration=1.0, dt=1e-4, save_dt=1e-3)
+    a = simulate(gr.linearize(p, dof), prof, duration=1.0, dt=1e-4, save_dt=1e-3)
+    b = simulate(L.nonlinear_model(p, dof), prof, duration=1.0, dt=1e-4, save_dt=1e-3)
     np.testing.assert_allclose(b.y, a.y, rtol=0, atol=1e-12 * np.max(np.abs(a.y)))
+    np.testing.assert_allclose(b.states, a.states, rtol=0,
+                               atol=1e-12 * np.max(np.abs(a.states)))
+    np.testing.assert_allclose(b.guidewheel_force, a.guidewheel_force, rtol=1e-12)
+    assert b.contact.all() and a.contact.all()
 
 
 def test_large_step_leaves_the_linear_range(p):

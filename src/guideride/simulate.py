@@ -438,8 +438,7 @@ class TimeHistory:
 
         if ax is None:
             _, ax = plt.subplots(figsize=(7, 3.5))
-        y = self.y if not self.ensemble else self.y
-        ax.plot(self.t, y, lw=1.0, label=label or self.meta.get("model"))
+        ax.plot(self.t, self.y, lw=1.0, label=label or self.meta.get("model"))
         for sname in states:
             j = list(STATE_COLUMNS).index(sname)
             ax.plot(self.t, self.states[:, j], lw=0.8, label=sname)
