@@ -185,6 +185,14 @@ def test_figure7_kinematic_zeros(fast_report):
     near = np.abs(f - f0) < 0.02 * f0
     peak = (f > 1) & (f < 3)
     assert G[near].min() < 0.2 * G[peak].max()
+    # the check above also passes with the misprinted delay 2 d2/V; this one does
+    # not: at ell = 0, G = G1 (1 + exp(-j w tau)), so |G| / |G1| = 2 |cos(pi f tau)|
+    # at every frequency, with tau = 2 d1 / V (Figure 6 has |G1| on the same grid)
+    head6, d6 = _csv(out / "data" / "figure06.csv")
+    np.testing.assert_array_equal(d6[:, 0], f)
+    g1 = d6[:, head6.index("abs_G1_l0in_1_s2")]
+    np.testing.assert_allclose(G, g1 * 2 * np.abs(np.cos(np.pi * f * tau)), rtol=1e-9,
+                               atol=1e-9 * G.max())
 
 
 def test_figure6_g3_equals_g1_at_centre(fast_report):
