@@ -122,6 +122,17 @@ def test_bad_groups(groups):
     with pytest.raises(ParameterError, match=r"^K5: not a non-dimensional group"):
         groups.replace(K5=1.0)
     assert groups.replace(V=0.4).V == 0.4
+    # the reference scales are validated and parsed like the vehicle keys
+    for kw, msg in ((dict(m_f=0.0), r"^m_f: must be > 0"), (dict(k1=-1.0), r"^k1: must be > 0"),
+                    (dict(d2="2 s"), r"^d2: must be a length"),
+                    (dict(k2=-1.0), r"^k2: must be >= 0")):
+        scales = dict(m_f=1.0, k1=1.0, d2=1.0) | kw
+        with pytest.raises(ParameterError, match=msg):
+            gr.from_nondimensional(groups, **scales)
+    p = gr.airtrans()
+    q = gr.from_nondimensional(groups, m_f=f"{p.m_f!r} kg", k1="400 lbf/in", d2="85 in",
+                               ell="48 in")
+    assert q.k1 == pytest.approx(p.k1, rel=1e-12) and q.ell == pytest.approx(p.ell, rel=1e-12)
 
 
 @settings(max_examples=20)

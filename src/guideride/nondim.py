@@ -21,7 +21,7 @@ import numpy as np
 
 from .errors import ModelError, ParameterError
 from .model import LinearModel, w_star, x_star
-from .parameters import G_STANDARD, VehicleParameters
+from .parameters import G_STANDARD, VehicleParameters, _check
 
 #: The twelve groups of Table 3, in its order, with their definitions.
 GROUPS = {
@@ -156,8 +156,9 @@ def nondimensional(params: VehicleParameters) -> NondimensionalGroups:
     )
 
 
-def from_nondimensional(groups: NondimensionalGroups | dict, *, m_f: float, k1: float,
-                        d2: float, ell: float = 0.0, k2: float = 0.0,
+def from_nondimensional(groups: NondimensionalGroups | dict, *, m_f: float | str,
+                        k1: float | str, d2: float | str, ell: float | str = 0.0,
+                        k2: float | str = 0.0,
                         name: str = "custom") -> VehicleParameters:
     """Dimensional parameters from the twelve groups and the reference scales.
 
@@ -165,23 +166,28 @@ def from_nondimensional(groups: NondimensionalGroups | dict, *, m_f: float, k1: 
     ----------
     groups : NondimensionalGroups or dict
         The groups of Table 3 (a dict needs all twelve keys).
-    m_f : float
-        Guidebar mass [kg] (m_r = m_f).
-    k1 : float
-        Guidewheel spring stiffness [N/m].
-    d2 : float
-        Half wheelbase [m].
-    ell : float
+    m_f : float or str
+        Guidebar mass [kg] (m_r = m_f); > 0.
+    k1 : float or str
+        Guidewheel spring stiffness [N/m]; > 0.
+    d2 : float or str
+        Half wheelbase [m]; > 0.
+    ell : float or str
         Passenger position [m] (not a group).
-    k2 : float
-        Guidebar stop stiffness in the linear range [N/m] (0 in the report).
+    k2 : float or str
+        Guidebar stop stiffness in the linear range [N/m] (0 in the report); >= 0.
     name : str
         Label of the result.
+
+    The scales are SI numbers or strings with units (``m_f="510 lbf/(9.80665 m/s^2)"``,
+    ``k1="400 lbf/in"``), validated like the vehicle keys of the same names.
     """
     g = groups.groups() if isinstance(groups, NondimensionalGroups) else dict(groups)
     missing = [k for k in GROUPS if k not in g]
     if missing:
         raise ParameterError(missing[0], "missing non-dimensional group")
+    m_f, k1, d2, ell, k2 = (_check(k, v) for k, v in
+                            (("m_f", m_f), ("k1", k1), ("d2", d2), ("ell", ell), ("k2", k2)))
     ws = math.sqrt(k1 / m_f)
     r = g["r"] * d2
     base = r * r * m_f
