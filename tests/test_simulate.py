@@ -287,3 +287,21 @@ def test_all_linear_equals_linear_for_any_vehicle(p, dof):
     assert a.meta["dt"] == b.meta["dt"]
     scale = np.max(np.abs(a.states))
     np.testing.assert_allclose(b.states, a.states, rtol=0, atol=1e-9 * scale)
+
+
+def test_python_boundary_takes_unit_strings(p):
+    """At the Python boundary a string with units is parsed (issue 2): times, the
+    passenger position and the profile dimensions give the run of their SI values."""
+    lm = gr.linearize(p)
+    a = simulate(lm, P.step(0.25 * IN), duration=0.3, dt=1e-3, save_dt=2e-3, ell=48 * IN)
+    b = simulate(lm, P.step("0.25 in"), duration="300 ms", dt="1 ms", save_dt="2 ms",
+                 ell="4 ft")
+    np.testing.assert_array_equal(a.t, b.t)
+    np.testing.assert_allclose(b.y, a.y, rtol=1e-12, atol=1e-15)
+    s = np.linspace(0.0, 5.0, 11)
+    np.testing.assert_allclose(P.sine("0.1 in", "3 ft", phase="90 deg").left(s),
+                               P.sine(0.1 * IN, 3 * 0.3048, phase=math.pi / 2).left(s))
+    with pytest.raises(ParameterError, match=r"^dt: must be a time"):
+        simulate(lm, P.step(0.01), duration=1.0, dt="1 m")
+    with pytest.raises(ParameterError, match=r"^amplitude: must be a length"):
+        P.bump("1 s", 1.0)

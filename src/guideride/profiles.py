@@ -34,6 +34,7 @@ from pathlib import Path
 import numpy as np
 
 from .errors import ParameterError, ParameterFileError
+from .units import to_si
 
 __all__ = [
     "Profile", "StepProfile", "BumpProfile", "SineProfile", "SampledProfile", "ScaledProfile",
@@ -44,7 +45,10 @@ __all__ = [
 WALLS = ("both", "left", "right", "narrow", "widen")
 
 
-def _finite(name, v) -> float:
+def _finite(name, v, dimension: str = "length") -> float:
+    """A finite SI float; a string with units (``"0.25 in"``) is parsed with pint."""
+    if isinstance(v, (str, bool)) or hasattr(v, "magnitude"):
+        return to_si(name, v, dimension)
     try:
         v = float(v)
     except (TypeError, ValueError):
@@ -460,7 +464,7 @@ def sine(amplitude: float, wavelength: float, *, phase: float = 0.0,
     lam = _finite("wavelength", wavelength)
     if not lam > 0:
         raise ParameterError("wavelength", f"must be > 0 m, got {wavelength!r}")
-    return _walls(SineProfile(A, lam, _finite("phase", phase)), walls,
+    return _walls(SineProfile(A, lam, _finite("phase", phase, "angle")), walls,
                   f"sine {A:g} m, wavelength {lam:g} m")
 
 
@@ -657,7 +661,7 @@ def synthesize(psd, length: float, *, band: tuple[float, float] = (0.05, 10.0),
         g2 = np.zeros_like(n)
         g2[inb] = np.asarray(coherence(n[inb]), dtype=float)
     else:
-        g2 = np.full_like(n, _finite("coherence", coherence))
+        g2 = np.full_like(n, _finite("coherence", coherence, "dimensionless"))
     if not np.all((g2 >= 0) & (g2 <= 1)):  # NaN fails too
         raise ParameterError("coherence", f"must lie in [0, 1], got {coherence!r}")
     if isinstance(seed, bool):

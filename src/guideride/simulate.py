@@ -48,6 +48,7 @@ from .elements import GuidewheelLaw, Hinge, hinge_of
 from .errors import ModelError, ParameterError
 from .model import STATE_NAMES_6, LinearModel, NonlinearModel, element_table
 from .profiles import WallProfiles
+from .units import to_si
 
 __all__ = ["simulate", "TimeHistory", "OUTPUTS", "figure5", "stability_limit"]
 
@@ -516,12 +517,8 @@ def simulate(model, inputs, *, duration, dt=None, method: str = "rk4",
         if not isinstance(p, WallProfiles):
             raise ParameterError("inputs", f"must be WallProfiles (guideride.profiles), got "
                                            f"{type(p).__name__}")
-    try:
-        T = float(duration)
-    except (TypeError, ValueError):
-        raise ParameterError("duration", f"must be a number of seconds, got {duration!r}") \
-            from None
-    if not (math.isfinite(T) and T > 0):
+    T = _seconds("duration", duration)
+    if not T > 0:
         raise ParameterError("duration", f"must be > 0 s, got {duration!r}")
     if method not in ("rk4", "adaptive"):
         raise ParameterError("method", f"must be 'rk4' or 'adaptive', got {method!r}")
@@ -533,6 +530,8 @@ def simulate(model, inputs, *, duration, dt=None, method: str = "rk4",
     if len(models) not in (1, N) or len(profs) not in (1, N):
         raise ParameterError("inputs", f"ensemble sizes differ: {len(models)} models and "
                                        f"{len(profs)} profiles (give 1 or the same number)")
+    if ell is not None:
+        ell = to_si("ell", ell, "length")
     mem = [_member(m, ell) for m in models]
     if len(mem) == 1 and N > 1:
         mem = mem * N
@@ -545,11 +544,8 @@ def simulate(model, inputs, *, duration, dt=None, method: str = "rk4",
     if dt is None:
         dt = _nice_step(min(1e-3, 0.1 * hmax, T / 10.0))
     else:
-        try:
-            dt = float(dt)
-        except (TypeError, ValueError):
-            raise ParameterError("dt", f"must be a number of seconds, got {dt!r}") from None
-        if not (math.isfinite(dt) and dt > 0):
+        dt = _seconds("dt", dt)
+        if not dt > 0:
             raise ParameterError("dt", f"must be > 0 s, got {dt!r}")
         if dt > T:
             raise ParameterError("dt", f"dt = {dt:g} s exceeds the duration {T:g} s")
@@ -559,7 +555,7 @@ def simulate(model, inputs, *, duration, dt=None, method: str = "rk4",
                 f"model (eigenvalue {lam.real:.4g}{lam.imag:+.4g}j 1/s, |lambda| = "
                 f"{abs(lam):.4g} rad/s, from the fastest mode / stiffest contact); use "
                 f"dt <= {hmax:.3g} s, better dt <= {0.1 * hmax:.2g} s")
-    save_dt = dt if save_dt is None else float(save_dt)
+    save_dt = dt if save_dt is None else _seconds("save_dt", save_dt)
     every = int(round(save_dt / dt))
     if every < 1 or abs(every * dt - save_dt) > 1e-9 * save_dt:
         raise ParameterError("save_dt", f"must be a positive multiple of dt = {dt:g} s, "
@@ -589,6 +585,13 @@ def simulate(model, inputs, *, duration, dt=None, method: str = "rk4",
                          **{k: (None if v is None else v[..., 0])
                             for k, v in th._arrays().items()})
     return th
+
+
+def _seconds(name, value) -> float:
+    """A time [s]: an SI number or a string with units (``"2 s"``, ``"1 ms"``)."""
+    if value is None or isinstance(value, (list, tuple, dict)):
+        raise ParameterError(name, f"must be a number of seconds, got {value!r}")
+    return to_si(name, value, "time")
 
 
 def _input_fn(mem, profs, shared):
