@@ -300,3 +300,12 @@ def test_nonlinear_model_linearizes_to_linear_for_any_vehicle(p, dof):
     for name in ("C", "K", "G"):
         B = getattr(b, name)
         np.testing.assert_allclose(getattr(a, name), B, rtol=0, atol=1e-10 * np.abs(B).max())
+
+
+def test_linear_accepts_one_group_name():
+    """linear="k1" keeps K1 linear (it was read as the groups 'k' and '1')."""
+    p = gr.airtrans()
+    laws = L.nonlinear_laws(p, linear="k1")
+    assert laws["k1"].is_linear and not laws["k2"].is_linear
+    with pytest.raises(ParameterError, match=r"unknown law group\(s\) \['k9'\]"):
+        L.nonlinear_laws(p, linear="k9")

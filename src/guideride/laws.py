@@ -418,7 +418,7 @@ def nonlinear_laws(params: VehicleParameters, *, linear: tuple[str, ...] | set[s
     ----------
     params : VehicleParameters
         Vehicle; its law parameters come from :func:`law_parameters`.
-    linear : iterable of str
+    linear : str or iterable of str
         Law groups (``"k1"``, ``"k2"``, ``"k4"``, ``"c"``, ``"c_t"``,
         ``"b_w"``) to keep linear (eq. 17) instead.
 
@@ -444,6 +444,8 @@ def nonlinear_laws(params: VehicleParameters, *, linear: tuple[str, ...] | set[s
                              ty.relaxation_length),
         "b_w": FrictionDamperLaw(params.b_w, dm.coulomb_torque, dm.friction_velocity),
     }
+    if isinstance(linear, str):  # one group, not its characters
+        linear = (linear,)
     bad = set(linear) - set(laws)
     if bad:
         raise ParameterError("linear", f"unknown law group(s) {sorted(bad)}; "
