@@ -35,8 +35,10 @@ _BLOCK = 128
 
 #: LLVM fast-math flags for the modal kernel: reassociation, contraction
 #: (FMA) and reciprocal arithmetic let the blocked section loops vectorise;
-#: "nnan"/"ninf" are left out, so a pole on the jw axis still gives inf/nan
-#: rather than undefined behaviour. Accuracy against the direct solve is
+#: "nsz" (the sign of a zero may change: H(0) can carry -0.0 imaginary parts)
+#: and "afn" (approximate library functions: the kernel calls none) are
+#: harmless here; "nnan"/"ninf" are left out, so a pole on the jw axis still
+#: gives inf/nan rather than undefined behaviour. Accuracy against the direct solve is
 #: tested (1e-10 of max|H|; measured about 3e-13).
 _FAST = {"reassoc", "contract", "arcp", "nsz", "afn"}
 
