@@ -162,6 +162,13 @@ def test_unstable_vehicle_names_the_mode(air):
         acceleration_spectrum(m, "airtrans-fig11", F)
     # the frequency response itself is still defined
     assert np.all(np.isfinite(frequency_response(m, F).H))
+    # in a batch the message says which vehicle (it named only the mode)
+    ok = gr.linearize(air)
+    with pytest.raises(UnstableSystemError, match=r"^batch item 2 \(1 of 3 unstable\): "
+                                                 r"the vehicle .* mode \d"):
+        acceleration_spectrum([ok, ok, m], "airtrans-fig11", F)
+    with pytest.raises(UnstableSystemError, match=r"^batch item \(1, 0\) \(2 of 4"):
+        acceleration_spectrum(np.array([[ok, ok], [m, m]], dtype=object), "airtrans-fig11", F)
 
 
 def test_plot_and_export(m6):

@@ -39,7 +39,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .errors import ParameterError
+from .errors import ParameterError, UnstableSystemError
 from .frequency import (
     _as_models,
     _batch_of,
@@ -356,7 +356,16 @@ def acceleration_spectrum(model, roughness, f_hz, *, walls: str = "one", coheren
     lam = np.linalg.eigvals(np.stack([m.A for m in models]))
     unstable = np.flatnonzero(np.any(lam.real >= 0, axis=1))
     if unstable.size:
-        require_stable(models[int(unstable[0])])  # raises, naming the growing mode
+        i = int(unstable[0])
+        try:
+            require_stable(models[i])  # raises, naming the growing mode
+        except UnstableSystemError as exc:
+            if not shape:
+                raise
+            idx = np.unravel_index(i, shape)
+            raise UnstableSystemError(
+                f"batch item {idx[0] if len(idx) == 1 else tuple(int(k) for k in idx)} "
+                f"({unstable.size} of {len(models)} unstable): {exc}") from None
     sw = sidewall_response(_batch_of(models, shape), f, ell=ell, walls=walls,
                            variant=variant, outputs=(output,), method=method)
     speeds = np.array([m.params.V for m in models])
