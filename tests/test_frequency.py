@@ -193,6 +193,11 @@ def test_batch_equals_single(air):
     r2 = sidewall_response(grid, F[::100])
     assert r2.H.shape == (2, 2, F[::100].size, 1, 1) and r2.tau.shape == (2, 2)
     np.testing.assert_array_equal(r2.G[1, 1], r2.G[0, 0])
+    # ell= keeps a 2-D batch's shape (it was flattened to (4, nf, ...))
+    r3 = frequency_response(grid, F[::100], ell=0.0)
+    assert r3.H.shape == (2, 2, F[::100].size, 1, 4) and r3.batch_shape == (2, 2)
+    np.testing.assert_array_equal(r3.H[1, 0], frequency_response(
+        models[2].with_ell(0.0), F[::100]).H)
 
 
 def test_fallback_and_mixed_batch(air, monkeypatch):

@@ -636,8 +636,8 @@ def frequency_response(model, f_hz, *, outputs=("acceleration",), method: str = 
     f = frequency_axis(f_hz)
     if ell is not None:
         ell = _ell(ell)
-        model = model.with_ell(ell) if isinstance(model, LinearModel) else \
-            [m.with_ell(ell) for m in _as_models(model)[0]]
+        models, shape = _as_models(model)
+        model = _batch_of([m.with_ell(ell) for m in models], shape)  # keeps the batch shape
     bt = _prepare(model, outputs)
     H, methods, diag = _evaluate(bt, 2 * np.pi * f, method)
     return _wrap(bt, f, H, methods, diag)
