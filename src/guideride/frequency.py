@@ -912,6 +912,3 @@ def require_stable(model: LinearModel) -> None:
         raise UnstableSystemError(
             f"the vehicle {p.name!r} ({model.dof}-DOF, V = {p.V:.4g} m/s) is unstable: "
             + "; ".join(bad) + " grows, so it has no stationary response spectrum")
-
-
-_ = ModelError
