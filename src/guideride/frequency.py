@@ -822,7 +822,6 @@ def find_peaks(model_or_response, fmin=0.1, fmax=30.0, *, ell=None, variant: str
         f = resp.f_hz[sel]
         g = np.abs(resp.G[sel, oi])
         model = resp._models[0] if resp._models else None  # carries variant and ell
-        variant_, ell_ = "report", None
         tau = float(resp.tau)
     elif isinstance(model_or_response, LinearModel):
         model = model_or_response
@@ -830,8 +829,7 @@ def find_peaks(model_or_response, fmin=0.1, fmax=30.0, *, ell=None, variant: str
         r = sidewall_response(model, f, ell=ell, variant=variant, outputs=(output,))
         g = np.abs(r.G[:, 0])
         tau = float(r.tau)
-        model = r._models[0]
-        variant_, ell_ = "report", None  # r._models already carries variant and ell
+        model = r._models[0]  # carries variant and ell
     else:
         raise ParameterError("model", "find_peaks takes a LinearModel or a SidewallResponse, "
                              f"got {type(model_or_response).__name__}")
@@ -841,14 +839,7 @@ def find_peaks(model_or_response, fmin=0.1, fmax=30.0, *, ell=None, variant: str
     i = np.arange(1, f.size - 1)
     is_max = (g[i] > g[i - 1]) & (g[i] >= g[i + 1])
     is_min = (g[i] < g[i - 1]) & (g[i] <= g[i + 1])
-    bt = None
-    if refine and model is not None:
-        m = model
-        if ell_ is not None:
-            m = m.with_ell(_ell(ell_))
-        if variant_ == "single-contact":
-            m = single_contact_model(m)
-        bt = _prepare(m, (output,))
+    bt = _prepare(model, (output,)) if refine and model is not None else None
     for j in np.flatnonzero(is_max | is_min):
         k = int(i[j])
         kind = "peak" if is_max[j] else "dip"
