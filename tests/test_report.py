@@ -233,6 +233,7 @@ def test_failure_leaves_nothing_and_keeps_previous(tmp_path, monkeypatch):
     out = tmp_path / "rep"
     out.mkdir()
     (out / "index.html").write_text("previous")
+    (out / report.MARKER).write_text("a previous report")
 
     def boom(*a, **k):
         raise RuntimeError("synthetic failure")
@@ -299,6 +300,7 @@ def test_swap_interrupted_between_renames_restores_previous(tmp_path, monkeypatc
     out = tmp_path / "rep"
     out.mkdir()
     (out / "index.html").write_text("previous")
+    (out / report.MARKER).write_text("a previous report")
     new = tmp_path / ".rep.building-x"
     new.mkdir()
     (new / "index.html").write_text("new")
@@ -323,3 +325,34 @@ def test_out_is_a_file(tmp_path):
     with pytest.raises(ReproduceError, match="not a directory"):
         reproduce(f, fast=True, progress=False)
     assert f.read_text() == "not a dir"
+
+
+def test_out_with_the_users_files_is_refused_not_deleted(tmp_path):
+    # --out ~/Documents replaced (deleted) the whole directory with the report
+    from guideride.errors import ParameterError
+
+    out = tmp_path / "docs"
+    out.mkdir()
+    (out / "thesis.tex").write_text("years of work")
+    with pytest.raises(ParameterError, match="out: .* not a previous guideride report"):
+        reproduce(out, fast=True, progress=False)
+    assert (out / "thesis.tex").read_text() == "years of work"
+    r = subprocess.run([*CLI, "reproduce", "--out", str(out), "--fast", "--quiet"],
+                       capture_output=True, text=True, timeout=120)
+    assert r.returncode == 2 and r.stderr.count("\n") == 1 and "--out" not in r.stdout
+    assert "not a previous guideride report" in r.stderr
+    assert sorted(p.name for p in out.iterdir()) == ["thesis.tex"]
+    # an empty directory, or a previous report (marker, or index.html + results.json
+    # from before the marker), is replaced
+    for names in ([], [report.MARKER], ["index.html", "results.json"]):
+        d = tmp_path / f"d{len(names)}"
+        d.mkdir()
+        for n in names:
+            (d / n).write_text("old")
+        assert report._replaceable(d)
+    assert not report._replaceable(out)
+
+
+def test_a_report_can_be_rerun_into_its_own_directory(fast_report):
+    out, _ = fast_report
+    assert (out / report.MARKER).is_file() and report._replaceable(out)

@@ -944,6 +944,12 @@ def reproduce(out_dir, *, fast: bool = False, measured=None,
     out_dir = Path(out_dir)
     if out_dir.exists() and not out_dir.is_dir():
         raise ReproduceError(f"out_dir {str(out_dir)!r} exists and is not a directory")
+    if not _replaceable(out_dir):
+        from .errors import ParameterError
+
+        raise ParameterError("out", f"{str(out_dir)!r} is a directory with other files in "
+                             "it, not a previous guideride report; reproduce replaces its "
+                             "--out directory as a whole, so give a new or empty directory")
     s = Settings.make(fast)
     p = airtrans() if params is None else params
 
@@ -1041,6 +1047,7 @@ def reproduce(out_dir, *, fast: bool = False, measured=None,
         (tmp / "results.json").write_text(
             json.dumps(_clean_nan(results), indent=1, default=_json_default),
             encoding="utf-8")
+        (tmp / MARKER).write_text(f"guideride {__version__} report\n", encoding="utf-8")
         (tmp / "index.html").write_text(_index_html(tables, figs, (study, study28), summary,
                                                     notes),
                                         encoding="utf-8")
@@ -1077,12 +1084,30 @@ def _default_modes(root: Path) -> None:
             os.chmod(os.path.join(dirpath, f), 0o666 & ~umask)
 
 
+#: A file in every report directory: only a directory that holds one (or a report
+#: written before it existed: index.html and results.json), or an empty one, is
+#: replaced by the next run.
+MARKER = ".guideride-report"
+
+
+def _replaceable(out_dir: Path) -> bool:
+    """Whether ``out_dir`` is absent, empty or a previous report (so that replacing
+    it deletes nothing of the user's)."""
+    if not out_dir.is_dir():
+        return True
+    names = {p.name for p in out_dir.iterdir()}
+    return not names or MARKER in names or {"index.html", "results.json"} <= names
+
+
 def _swap_into_place(tmp: Path, out_dir: Path) -> None:
     """Rename the finished ``tmp`` to ``out_dir``; an old ``out_dir`` goes only after."""
     old = None
     if out_dir.exists() or out_dir.is_symlink():
         if not out_dir.is_dir():
             raise ReproduceError(f"--out {str(out_dir)!r} exists and is not a directory")
+        if not _replaceable(out_dir):
+            raise ReproduceError(f"--out {str(out_dir)!r} is no longer a previous report "
+                                 "(other files appeared in it); it is left as it was")
         old = Path(tempfile.mkdtemp(prefix=f".{out_dir.name}.old-", dir=out_dir.parent))
         os.rmdir(old)
         os.replace(out_dir, old)
