@@ -917,7 +917,9 @@ def reproduce(out_dir, *, fast: bool = False, measured=None,
     Parameters
     ----------
     out_dir : str or Path
-        Output directory; replaced atomically when complete.
+        Output directory; replaced atomically when complete. It must be new,
+        empty or a previous report (:data:`MARKER`); a directory with other
+        files is refused (``ParameterError``), never deleted.
     fast : bool
         Fewer frequencies, a shorter simulation and smaller images (for tests).
     measured : str, Path or MeasuredSpectrum, optional

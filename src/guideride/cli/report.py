@@ -13,7 +13,8 @@ from ._common import BadInput, echo_json, resolve_vehicle, shared, write_csv
 
 @cli.command("reproduce")
 @click.option("--out", "out_dir", required=True, type=click.Path(file_okay=False),
-              help="Output directory (replaced atomically when complete).")
+              help="Output directory (replaced atomically when complete): new, empty or "
+                   "a previous report; a directory with other files is refused.")
 @click.option("--fast", is_flag=True, help="Coarser grids and smaller images (for tests).")
 @click.option("--measured", "measured_file", type=click.Path(dir_okay=False), default=None,
               help="CSV to overlay on Figures 11-12: f_hz,psd_m2_s4_per_hz or t_s,a_m_s2.")
