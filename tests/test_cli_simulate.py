@@ -96,6 +96,7 @@ def test_simulate_profile_file(capsys, tmp_path):
     (["--duration", "1", "--input", "roughness", "--band", "1"], "--band"),
     (["--duration", "1", "--amplitude", "1 kg"], "amplitude"),
     (["--duration", "1", "--input", "roughness", "--seed", "-1"], "seed"),
+    (["--duration", "1", "--speed", "1e-5 m/s"], "max_steps"),
     (["--duration", "1", "--input", "bump", "--wavelength", "0"], "--wavelength"),
     (["--duration", "1", "--input", "sine", "--wavelength", "-2 m"], "--wavelength"),
 ])

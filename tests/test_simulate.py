@@ -305,3 +305,13 @@ def test_python_boundary_takes_unit_strings(p):
         simulate(lm, P.step(0.01), duration=1.0, dt="1 m")
     with pytest.raises(ParameterError, match=r"^amplitude: must be a length"):
         P.bump("1 s", 1.0)
+
+
+def test_too_many_steps_is_an_error_not_a_hang(p):
+    """At 1e-5 m/s the tyre damping c/V needs dt ~ 2e-8 s: a 1 s run would be 5e7
+    steps (hours, gigabytes). It is refused at once, naming the limit."""
+    slow = L.nonlinear_model(p.replace(V="1e-5 m/s"))
+    with pytest.raises(ParameterError, match=r"^dt: .* exceeds max_steps = 10000000"):
+        simulate(slow, P.step(0.01), duration=1.0)
+    th = simulate(slow, P.step(0.01), duration=1e-4, max_steps=10_000)
+    assert th.t[-1] == pytest.approx(1e-4)

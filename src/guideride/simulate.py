@@ -466,7 +466,8 @@ def _as_list(x):
 def simulate(model, inputs, *, duration, dt=None, method: str = "rk4",
              outputs: Sequence[str] | None = None, x0=None, save_dt: float | None = None,
              ell: float | None = None, rtol: float = 1e-10, atol: float = 1e-13,
-             solver: str = "DOP853", max_events: int = 100_000) -> TimeHistory:
+             solver: str = "DOP853", max_events: int = 100_000,
+             max_steps: int = 10_000_000) -> TimeHistory:
     """Integrate the model for wall profiles.
 
     Parameters
@@ -497,6 +498,11 @@ def simulate(model, inputs, *, duration, dt=None, method: str = "rk4",
         ``solve_ivp`` tolerances and method (``"adaptive"`` only).
     max_events : int
         Most break-point restarts allowed (``"adaptive"``).
+    max_steps : int
+        Most grid steps (``duration / dt``) allowed, a guard against runs that
+        would take hours and gigabytes (about 200 bytes per step and member),
+        e.g. at a very low speed, where the tyre damping ``c / V`` forces a
+        tiny stable step.
 
     Returns
     -------
@@ -506,7 +512,8 @@ def simulate(model, inputs, *, duration, dt=None, method: str = "rk4",
     ------
     ParameterError
         ``duration`` <= 0, ``dt`` <= 0 or beyond the RK4 stability limit,
-        unknown ``method``/``outputs``, profile shorter than the run.
+        more than ``max_steps`` steps, unknown ``method``/``outputs``, profile
+        shorter than the run.
     """
     models = _as_list(model)
     profs = _as_list(inputs)
@@ -561,6 +568,12 @@ def simulate(model, inputs, *, duration, dt=None, method: str = "rk4",
         raise ParameterError("save_dt", f"must be a positive multiple of dt = {dt:g} s, "
                                         f"got {save_dt!r}")
     n_uni = int(math.ceil(T / dt - 1e-9))
+    if n_uni > max_steps:
+        raise ParameterError(
+            "dt", f"duration / dt = {T:g} s / {dt:g} s = {n_uni} steps exceeds max_steps = "
+            f"{max_steps} (the RK4 stability limit of this model is {hmax:.3g} s, from the "
+            f"eigenvalue {lam.real:.4g}{lam.imag:+.4g}j 1/s; a low speed makes the tyre "
+            "damping c/V stiff); give a shorter duration or a larger max_steps")
     t_uni = np.minimum(np.arange(n_uni + 1) * dt, T)
     t_uni[-1] = T
     rec_idx = np.unique(np.r_[np.arange(0, n_uni + 1, every), n_uni])
