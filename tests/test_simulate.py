@@ -315,3 +315,29 @@ def test_too_many_steps_is_an_error_not_a_hang(p):
         simulate(slow, P.step(0.01), duration=1.0)
     th = simulate(slow, P.step(0.01), duration=1e-4, max_steps=10_000)
     assert th.t[-1] == pytest.approx(1e-4)
+
+
+@pytest.mark.parametrize("dof", [6, 4])
+def test_compiled_rhs_equals_the_numpy_equations_far_from_equilibrium(p, dof):
+    """The compiled right-hand side (the integrators') and NonlinearModel.rhs (the
+    element table with the laws' numpy forms) are one set of equations, also where
+    every law is far outside its linear range: contact lost, end stops, guidebar
+    stops, funk spring break, saturating tyres, Coulomb friction, a curve."""
+    from guideride.simulate import _acc, _member, _pack
+
+    pp = L.with_law_parameters(
+        p, tyre={"model": "saturating"}, damper={"coulomb_torque": "50 in*lbf"},
+        guideway={"gap": "0.2 in", "curve_radius": "-300 ft"})
+    nm = L.nonlinear_model(pp, dof)
+    pack = _pack([_member(nm, None)])
+    rng = np.random.default_rng(3)
+    scale = np.r_[np.full(dof, 1.5 * IN), np.full(dof, 0.3)]  # [m or rad], [m/s or rad/s]
+    hit = set()
+    for _ in range(40):
+        x = rng.normal(size=2 * dof) * scale
+        u = rng.normal(size=4) * IN
+        d, s = _acc(pack, x[:, None], u[:, None])
+        np.testing.assert_allclose(d[:, 0], nm.rhs(0.0, x, u), rtol=1e-10,
+                                   atol=1e-10 * np.max(np.abs(d)))
+        hit |= {e for e in range(4) if not nm.laws["k1"].in_contact(s[e, 0])}
+    assert hit  # some wheel was off its wall
