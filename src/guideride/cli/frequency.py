@@ -31,6 +31,9 @@ from ._common import BadInput, echo_json, resolve_vehicle, shared, warn, write_c
 
 DEFAULT_FRF_BAND = "0.1:100:1000"
 DEFAULT_SPECTRUM_BAND = "0.1:100:2000"
+#: Largest --band N: 1e6 frequencies already make a JSON answer of ~200 MB; far more
+#: ran the machine out of memory (killed, or a MemoryError after the work).
+MAX_CLI_FREQUENCIES = 1_000_000
 
 
 def parse_band(text: str) -> np.ndarray:
@@ -42,6 +45,9 @@ def parse_band(text: str) -> np.ndarray:
         n = int(parts[2])
     except ValueError:
         raise BadInput(f"--band: N must be an integer, got {parts[2]!r}") from None
+    if n > MAX_CLI_FREQUENCIES:
+        raise BadInput(f"--band {text}: N = {n} frequencies; at most {MAX_CLI_FREQUENCIES} on "
+                       "the command line (use the Python API for more)")
     lo, hi = (_num_or_text(p) for p in parts[:2])
     try:
         return log_band(lo, hi, n)
