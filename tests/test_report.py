@@ -356,3 +356,17 @@ def test_out_with_the_users_files_is_refused_not_deleted(tmp_path):
 def test_a_report_can_be_rerun_into_its_own_directory(fast_report):
     out, _ = fast_report
     assert (out / report.MARKER).is_file() and report._replaceable(out)
+
+
+def test_cli_calibrate_outside_the_predicted_band_is_bad_input(tmp_path):
+    # the measured file covers 70 Hz, the prediction stops at 50 Hz: this failed
+    # (exit 1) only after the tables and the sensitivity study had been computed
+    meas = tmp_path / "m.csv"
+    f = np.logspace(-1, 2, 40)
+    meas.write_text("f_hz,psd_m2_s4_per_hz\n" + "".join(f"{x!r},1e-3\n" for x in f.tolist()))
+    r = subprocess.run([*CLI, "reproduce", "--out", str(tmp_path / "o"), "--fast", "--measured",
+                        str(meas), "--calibrate-at", "70"], capture_output=True, text=True,
+                       timeout=120)
+    assert r.returncode == 2 and r.stderr.count("\n") == 1
+    assert "--calibrate-at 70 Hz lies outside the predicted spectra" in r.stderr
+    assert "Table 1" not in r.stderr and not (tmp_path / "o").exists()

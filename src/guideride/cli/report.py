@@ -49,6 +49,12 @@ def reproduce_cmd(out_dir, fast, measured_file, calibrate_at, params_file, prese
         if calibrate_at is not None and not meas.f_hz[0] <= calibrate_at <= meas.f_hz[-1]:
             raise BadInput(f"--calibrate-at {calibrate_at:g} Hz lies outside the measured "
                            f"spectrum ({meas.f_hz[0]:g}-{meas.f_hz[-1]:g} Hz)")
+        from ..report import Settings
+
+        st = Settings.make(fast)
+        if calibrate_at is not None and not st.f_min <= calibrate_at <= st.f_max:
+            raise BadInput(f"--calibrate-at {calibrate_at:g} Hz lies outside the predicted "
+                           f"spectra of Figures 11-12 ({st.f_min:g}-{st.f_max:g} Hz)")
     try:
         res = reproduce(out_dir, fast=fast, measured=meas, calibrate_at_hz=calibrate_at,
                         params=p, progress=not quiet)
