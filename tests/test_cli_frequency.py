@@ -218,3 +218,11 @@ def test_spectrum_from_a_table_narrower_than_the_ride_bands(capsys, tmp_path):
     for k in ("rms_m_s2", "rms_wd_m_s2"):
         for b in ("0.5-80", "0.5-8"):
             assert json.loads(out_t)[k][b] == pytest.approx(json.loads(out_p)[k][b], rel=1e-9)
+
+
+def test_spectrum_text_header_says_the_contact(capsys):
+    _, out, _ = run(capsys, "spectrum", "--roughness", "airtrans-fig11", "--freq", "1,2")
+    assert out.startswith("# airtrans") and ", one wall;" in out.splitlines()[0]
+    _, out, _ = run(capsys, "spectrum", "--roughness", "airtrans-fig11", "--freq", "1,2",
+                    "--walls", "two", "--coherence", "0.5")
+    assert ", two walls, coherence 0.5;" in out.splitlines()[0]  # was "two wall(s)"

@@ -268,7 +268,8 @@ def spectrum_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file, r
                    "third_octave": third})
     elif not csv_file:
         click.echo(f"# {p.name}, {dof}-DOF, ell = {p.ell:.4g} m, V = {p.V:.4g} m/s, "
-                   f"{walls} wall(s); {r.describe()}")
+                   f"{'one wall' if walls == 'one' else f'two walls, coherence {coherence:g}'}"
+                   f"; {r.describe()}")
         for band_name in STANDARD_BANDS:
             a, aw = ride["rms_m_s2"][band_name], ride["rms_wd_m_s2"][band_name]
             if a is None:
