@@ -22,3 +22,14 @@ def test_failed_write_leaves_old_file_and_no_temp(tmp_path, exc):
         raise exc()
     assert p.read_text() == "old"
     assert [x.name for x in tmp_path.iterdir()] == ["b.csv"]
+
+
+def test_written_files_have_ordinary_permissions(tmp_path):
+    import os
+
+    mask = os.umask(0o022)
+    try:
+        p = atomic_write(tmp_path / "c.txt", "x")
+    finally:
+        os.umask(mask)
+    assert p.stat().st_mode & 0o777 == 0o644
