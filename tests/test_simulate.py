@@ -341,3 +341,17 @@ def test_compiled_rhs_equals_the_numpy_equations_far_from_equilibrium(p, dof):
                                    atol=1e-10 * np.max(np.abs(d)))
         hit |= {e for e in range(4) if not nm.laws["k1"].in_contact(s[e, 0])}
     assert hit  # some wheel was off its wall
+
+
+def test_adaptive_ensemble_of_members_with_different_break_counts(p):
+    """preload = 0 merges two kinks of K1 (2 breaks instead of 3). In an ensemble its
+    break arrays are padded; the padding is no kink. It was taken for one at s = 0,
+    where the guidewheels start: the adaptive path restarted at t = 0 forever."""
+    models = [L.nonlinear_model(p),
+              L.nonlinear_model(L.with_law_parameters(p, guidewheel={"preload": 0.0}))]
+    prof = P.step(0.25 * IN)
+    ens = simulate(models, prof, duration=0.2, dt=1e-3, method="adaptive", max_events=50)
+    for i, m in enumerate(models):
+        one = simulate(m, prof, duration=0.2, dt=1e-3, method="adaptive")
+        np.testing.assert_allclose(ens.member(i).y, one.y, rtol=0,
+                                   atol=1e-9 * np.max(np.abs(one.y)))

@@ -784,7 +784,10 @@ def _run_adaptive(pack, U_of, x0, t_rec, mem, profs, T, rtol, atol, solver, max_
         bounds = np.r_[0.0, jumps, T]
         y = x0[:, j].copy()
         nev = 0
-        brk = [np.unique(sub.brk[e, :sub.nbrk[e], 0]) for e in range(sub.E)]
+        # this member's kinks; an ensemble pads the break arrays with (b = 0, dk = 0)
+        # slots for members with fewer breaks, which are no kinks
+        brk = [np.unique(sub.brk[e, :sub.nbrk[e], 0][sub.dk[e, :sub.nbrk[e], 0] != 0.0])
+               for e in range(sub.E)]
         kinked = [e for e in range(sub.E) if brk[e].size]
         for ta, tb in zip(bounds[:-1], bounds[1:], strict=True):
             if tb <= ta:
