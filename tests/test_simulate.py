@@ -355,3 +355,17 @@ def test_adaptive_ensemble_of_members_with_different_break_counts(p):
         one = simulate(m, prof, duration=0.2, dt=1e-3, method="adaptive")
         np.testing.assert_allclose(ens.member(i).y, one.y, rtol=0,
                                    atol=1e-9 * np.max(np.abs(one.y)))
+
+
+def test_adaptive_starts_with_wheels_resting_on_a_kink(p):
+    """gap = c_p + installed_deflection: at rest the wheels just touch their walls, at
+    zero force, exactly on K1's contact kink, and the rear ones stay there for a while.
+    The adaptive path must not restart there forever (it did, until max_events)."""
+    g = L.law_parameters(p).guidewheel
+    gap = g.preload / g.contact_stiffness + g.installed_deflection
+    nm = L.nonlinear_model(L.with_law_parameters(p, guideway={"gap": gap}))
+    prof = P.step(0.25 * IN)
+    ad = simulate(nm, prof, duration=0.3, dt=1e-3, method="adaptive", max_events=300)
+    rk = simulate(nm, prof, duration=0.3, dt=2.5e-5, save_dt=1e-3)
+    assert ad.meta["break_point_restarts"] < 100
+    assert np.max(np.abs(rk.y - ad.y)) <= 1e-4 * np.max(np.abs(ad.y))

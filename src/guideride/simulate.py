@@ -817,7 +817,17 @@ def _run_adaptive(pack, U_of, x0, t_rec, mem, profs, T, rtol, atol, solver, max_
                 events = []
                 for e in kinked:
                     b = brk[e]
-                    near = np.abs(s0[e] - b) <= 1e-9 * (np.abs(b) + 1e-3)
+                    tol = 1e-9 * (np.abs(b) + 1e-3)
+                    near = np.abs(s0[e] - b) <= tol
+                    if np.any(near) and np.all(np.abs(sp[e] - b[near]) <= tol[near]):
+                        # resting on a kink (e.g. a wheel just touching its wall at
+                        # t = 0): the moment ahead cannot tell the side. Stop when it
+                        # leaves a narrow band around the kink (stepped over inside).
+                        k = int(np.argmax(near))
+                        band = 100.0 * tol[k]
+                        events.append(_event(args_at, e, b[k] - band, +1.0))
+                        events.append(_event(args_at, e, b[k] + band, -1.0))
+                        continue
                     se = sp[e] if np.any(near) else s0[e]
                     r = int(np.sum(se > b))
                     if r > 0:  # leaving downwards through b[r-1]
