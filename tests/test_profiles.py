@@ -139,7 +139,20 @@ def test_synthesis_matches_target_psd():
         assert np.all((ratio > 0.4) & (ratio < 2.5))  # each bin: ~80 segments
     n, coh = signal.coherence(w.left.z, w.right.z, fs=fs, nperseg=4096)
     sel = (n > 0.3) & (n < 3.5)
-    assert np.mean(coh[sel]) == pytest.approx(0.5, abs=0.05)
+    assert np.mean(coh[sel]) == pytest.approx(0.5**2, abs=0.05)  # |gamma|^2
+
+
+@pytest.mark.parametrize("gamma", [-0.6, 0.5])
+def test_synthesis_signed_coherence_is_the_spectra_one(gamma):
+    """The cross spectrum of the walls is gamma P: the same real signed coherence
+    as spectra.acceleration_spectrum(walls="two", coherence=gamma) (eq. 47)."""
+    psd = omega2(1e-6)
+    w = P.synthesize(psd, 4000.0, band=(0.2, 4.0), ds=0.05, seed=3, coherence=gamma)
+    fs = 1.0 / (w.left.s[1] - w.left.s[0])
+    n, Plr = signal.csd(w.left.z, w.right.z, fs=fs, nperseg=4096, detrend=False)
+    sel = (n > 0.3) & (n < 3.5)
+    ratio = Plr[sel].real / psd.psd_spatial(n[sel])
+    assert np.mean(ratio) == pytest.approx(gamma, abs=0.05)
 
 
 def test_synthesis_errors():
@@ -147,6 +160,8 @@ def test_synthesis_errors():
         P.synthesize(omega2(1e-6), 10.0, band=(0.05, 1.0))
     with pytest.raises(ParameterError, match="coherence"):
         P.synthesize(omega2(1e-6), 100.0, band=(0.05, 1.0), coherence=1.5)
+    with pytest.raises(ParameterError, match=r"\[-1, 1\]"):
+        P.synthesize(omega2(1e-6), 100.0, band=(0.05, 1.0), coherence=-1.2)
     with pytest.raises(ParameterError, match="ds"):
         P.synthesize(omega2(1e-6), 100.0, band=(0.05, 1.0), ds=1.0)
     with pytest.raises(ParameterError, match="psd"):

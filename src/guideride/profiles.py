@@ -600,8 +600,12 @@ def synthesize(psd, length: float, *, band: tuple[float, float] = (0.05, 10.0),
     ``sqrt(2 P(n_k) dn)`` (one-sided PSD) and random phase, computed by an
     inverse FFT. The left wall has exactly the target spectrum at the
     harmonics; the right wall is ``gamma`` x left + ``sqrt(1 - gamma^2)`` x an
-    independent realisation, ``gamma^2`` being the (magnitude-squared)
-    wall-to-wall coherence, so its spectrum matches in expectation. The
+    independent realisation, so its spectrum matches in expectation and the
+    walls' cross spectrum is ``gamma P`` -- ``gamma`` is the real, signed
+    coherence that :func:`guideride.spectra.acceleration_spectrum` takes for
+    two walls (eq. 47), under the package's sign convention (both walls
+    positive to the left: ``gamma = +1`` shifts the channel sideways,
+    ``gamma = -1`` narrows and widens it). The
     result is periodic with period ``L``; it is reproducible for a given ``seed``.
 
     Parameters
@@ -616,8 +620,9 @@ def synthesize(psd, length: float, *, band: tuple[float, float] = (0.05, 10.0),
     ds : float, optional
         Sample spacing [m]; default ``1 / (8 Omega_max)``.
     coherence : float or callable
-        Magnitude-squared coherence between the walls, in [0, 1]; a callable
-        of ``n`` for a frequency-dependent one.
+        Real signed coherence ``gamma`` between the walls, in [-1, 1]
+        (``S_LR = gamma sqrt(P_LL P_RR)``); a callable of ``n`` [cycles/m]
+        for a frequency-dependent one.
     seed : int, optional
         Random seed (``numpy.random.default_rng``).
     repeat : bool
@@ -658,12 +663,13 @@ def synthesize(psd, length: float, *, band: tuple[float, float] = (0.05, 10.0),
         raise ParameterError("psd", "P(n) must return finite values >= 0 of the shape of n")
     amp[inb] = np.sqrt(2.0 * Pn * dn)
     if callable(coherence):
-        g2 = np.zeros_like(n)
-        g2[inb] = np.asarray(coherence(n[inb]), dtype=float)
+        gam = np.zeros_like(n)
+        gam[inb] = np.asarray(coherence(n[inb]), dtype=float)
     else:
-        g2 = np.full_like(n, _finite("coherence", coherence, "dimensionless"))
-    if not np.all((g2 >= 0) & (g2 <= 1)):  # NaN fails too
-        raise ParameterError("coherence", f"must lie in [0, 1], got {coherence!r}")
+        gam = np.full_like(n, _finite("coherence", coherence, "dimensionless"))
+    if not np.all((gam >= -1) & (gam <= 1)):  # NaN fails too
+        raise ParameterError("coherence", f"must lie in [-1, 1] (a real signed coherence), "
+                                          f"got {coherence!r}")
     if isinstance(seed, bool):
         raise ParameterError("seed", f"must be a non-negative integer or None, got {seed!r}")
     try:
@@ -674,7 +680,7 @@ def synthesize(psd, length: float, *, band: tuple[float, float] = (0.05, 10.0),
     ph1 = np.exp(2j * np.pi * rng.random(n.size))
     ph2 = np.exp(2j * np.pi * rng.random(n.size))
     X1 = amp * ph1
-    X2 = amp * (np.sqrt(g2) * ph1 + np.sqrt(1.0 - g2) * ph2)
+    X2 = amp * (gam * ph1 + np.sqrt(1.0 - gam * gam) * ph2)
     left = np.fft.irfft(X1 * (N / 2.0), n=N)
     right = np.fft.irfft(X2 * (N / 2.0), n=N)
     s = np.arange(N) * dsv

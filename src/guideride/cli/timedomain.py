@@ -71,7 +71,8 @@ def _band(text: str) -> tuple[float, float]:
 @click.option("--band", "band", default="0.05:10", show_default=True,
               help="Synthesis band Omega_min:Omega_max [cycles/m] for --input roughness.")
 @click.option("--coherence", default=0.0, show_default=True, type=float,
-              help="Wall-to-wall magnitude-squared coherence for --input roughness.")
+              help="Real signed wall-to-wall coherence in [-1, 1] for --input roughness "
+                   "(as spectrum --coherence).")
 @click.option("--seed", default=None, type=int, help="Random seed for --input roughness.")
 @click.option("--repeat", is_flag=True, help="Repeat a finite profile beyond its end.")
 @click.option("--duration", required=True, help="Simulated time, e.g. '2 s' (bare: s).")
