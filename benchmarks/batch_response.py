@@ -28,6 +28,7 @@ import math  # noqa: E402
 import time  # noqa: E402
 
 import numpy as np  # noqa: E402
+from _timing import CPU_TIMES, best_of  # noqa: E402
 
 import guideride as gr  # noqa: E402
 
@@ -53,20 +54,6 @@ def random_vehicles(n, seed=1976):
     return out
 
 
-def best_of(fn, n=3):
-    """Best wall-clock time of n runs (and, in CPU_TIMES, the best process
-    CPU time, which a machine shared with other jobs inflates less)."""
-    best, best_cpu, out = np.inf, np.inf, None
-    for _ in range(n):
-        t0, c0 = time.perf_counter(), time.process_time()
-        out = fn()
-        best = min(best, time.perf_counter() - t0)
-        best_cpu = min(best_cpu, time.process_time() - c0)
-    CPU_TIMES.append(best_cpu)
-    return best, out
-
-
-CPU_TIMES: list[float] = []
 
 
 def rel_error(H, Href):
@@ -89,7 +76,7 @@ def main():
           f"LinearModels took {t_build:.2f} s (not counted below)")
 
     CPU_TIMES.clear()
-    t_ours, r = best_of(lambda: gr.frequency_response(models, f))
+    t_ours, r = best_of(lambda: gr.frequency_response(models, f), 3)
     n_direct_fallback = sum(m == "direct" for m in r.methods)
     t_dsub, rd = best_of(lambda: gr.frequency_response(models[:N_DIRECT], f, method="direct"), 1)
     t_direct = t_dsub * N_VEH / N_DIRECT

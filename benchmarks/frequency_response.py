@@ -23,9 +23,9 @@ for _v in ("NUMBA_NUM_THREADS", "OMP_NUM_THREADS", "OPENBLAS_NUM_THREADS", "MKL_
     os.environ[_v] = "1"
 
 import json  # noqa: E402
-import time  # noqa: E402
 
 import numpy as np  # noqa: E402
+from _timing import CPU_TIMES, best_of  # noqa: E402
 from scipy import signal  # noqa: E402
 
 import guideride as gr  # noqa: E402
@@ -35,20 +35,6 @@ NS = [1000, 10000, 100000]
 REPEAT = 5
 
 
-def best_of(fn, n=REPEAT):
-    """Best wall-clock time of n runs (and, in CPU_TIMES, the best process
-    CPU time, which a machine shared with other jobs inflates less)."""
-    best, best_cpu, out = np.inf, np.inf, None
-    for _ in range(n):
-        t0, c0 = time.perf_counter(), time.process_time()
-        out = fn()
-        best = min(best, time.perf_counter() - t0)
-        best_cpu = min(best_cpu, time.process_time() - c0)
-    CPU_TIMES.append(best_cpu)
-    return best, out
-
-
-CPU_TIMES: list[float] = []
 
 
 def rel_error(H, Href):
