@@ -55,3 +55,15 @@ def airtrans6(airtrans_params) -> gr.LinearModel:
 def airtrans4(airtrans_params) -> gr.LinearModel:
     """The 4-DOF linear model of the airtrans preset."""
     return gr.linearize(airtrans_params, dof=4)
+
+
+@pytest.fixture(scope="session")
+def air(airtrans_params) -> gr.VehicleParameters:
+    """Short name of :func:`airtrans_params` (frequency and spectra tests)."""
+    return airtrans_params
+
+
+@pytest.fixture(scope="session")
+def m6(airtrans6) -> gr.LinearModel:
+    """Short name of :func:`airtrans6`."""
+    return airtrans6

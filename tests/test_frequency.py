@@ -39,16 +39,6 @@ def rel_err(H, Href):
     return (np.abs(H - Href).max(axis=-3) / np.abs(Href).max(axis=-3)).max()
 
 
-@pytest.fixture(scope="module")
-def air():
-    return gr.airtrans()
-
-
-@pytest.fixture(scope="module")
-def m6(air):
-    return gr.linearize(air, 6)
-
-
 def state_space_solve(m, f, outputs):
     """Independent reference: x = (jwI - A)^-1 B, y = c x + d."""
     w = 2 * np.pi * np.asarray(f)

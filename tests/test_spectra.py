@@ -27,16 +27,6 @@ from guideride.weighting import wd_magnitude  # noqa: E402
 F = log_band(0.1, 100, 4001)
 
 
-@pytest.fixture(scope="module")
-def air():
-    return gr.airtrans()
-
-
-@pytest.fixture(scope="module")
-def m6(air):
-    return gr.linearize(air, 6)
-
-
 def test_one_wall_is_eq48(m6, air):
     r = omega2("4.0e-6 ft")
     s = acceleration_spectrum(m6, r, F)
