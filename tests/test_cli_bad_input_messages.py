@@ -291,3 +291,20 @@ def test_sweep_summary_of_an_empty_directory_says_what_a_store_is(tmp_path, caps
     err = bad(capsys, "sweep", "--summary", str(tmp_path / "empty"))
     assert "empty: not a guideride study store: no Zarr group here" in err
     assert "GroupNotFoundError" not in err
+
+
+@pytest.mark.parametrize("command", ["comfort", "spectrum"])
+@pytest.mark.parametrize("walls", [["--walls", "left"], ["--walls=two"]])
+def test_a_wall_word_on_the_beam_vehicle_names_the_option(capsys, command, walls):
+    # the library's check names its parameter, "walls: 'left' is not one of beam"; the
+    # command line has no "walls", so the line now names the option that was typed
+    err = bad(capsys, command, "--preset", "generic-bogie-centre", *walls,
+              "--roughness", "airtrans-800ft")
+    assert err.startswith("guideride: error: --walls: '"), err
+    assert "is not one of beam for configuration 'bogie-centre'" in err
+
+
+def test_the_comfort_walls_help_lists_the_beam(capsys):
+    rc, out, _ = run(capsys, "comfort", "--help")
+    assert rc == 0
+    assert "left|right|two|beam" in out and "beamforbogie-centre" in "".join(out.split())

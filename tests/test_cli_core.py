@@ -132,7 +132,7 @@ BAD = [
     (["modes", "--speed", "0"], r"^guideride: error: --speed: must be > 0, got 0 m/s$"),
     (["modes", "--speed", "3 lbf"], r"^guideride: error: --speed: must be a speed \[length/time\]"),
     (["modes", "--ell", "3 kg"], r"^guideride: error: --ell: must be a length"),
-    (["modes", "--preset", "airtrns"], r"^guideride: error: preset: unknown preset 'airtrns'; "
+    (["modes", "--preset", "airtrns"], r"^guideride: error: --preset: unknown preset 'airtrns'; "
                                        r"did you mean 'airtrans'\?"),
     (["modes", "--dof", "5"], r"^guideride: error: Invalid value for '--dof'"),
     (["modes", "--params", "/nonexistent/v.toml"], r"cannot read parameter file"),

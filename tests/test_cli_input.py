@@ -121,7 +121,7 @@ def test_every_roughness_preset_is_accepted(capsys):
 @pytest.mark.parametrize("cmd", ["spectrum", "comfort"])
 def test_the_roughness_help_lists_every_preset(capsys, cmd):
     rc, out, _ = run(capsys, cmd, "--help")
-    text = " ".join(out.split())
+    text = "".join(out.split())  # click wraps a line at a hyphen: "airtrans-" / "fig11"
     assert rc == 0 and all(n in text for n in preset_names())
 
 

@@ -5,6 +5,7 @@ from __future__ import annotations
 import contextlib
 import os
 import re
+import sys
 from pathlib import Path
 
 import click
@@ -306,6 +307,26 @@ def _one_line(msg) -> str:
     return " ".join(str(msg).split())
 
 
+def as_typed(exc, argv) -> str:
+    """The message of *exc*, named after the option the user typed when its parameter
+    is one (``walls: ...`` reads ``--walls: ...`` after ``--walls left``).
+
+    Examples
+    --------
+    >>> from guideride.errors import ParameterError
+    >>> as_typed(ParameterError("walls", "'left' is not one of beam"), ["--walls", "left"])
+    "--walls: 'left' is not one of beam"
+    >>> as_typed(ParameterError("walls", "bad"), ["--preset", "airtrans"])
+    'walls: bad'
+    """
+    text, name = str(exc), getattr(exc, "name", None)
+    if isinstance(name, str) and name and text.startswith(name + ": "):
+        option = "--" + name.replace("_", "-")
+        if any(a == option or str(a).startswith(option + "=") for a in argv or ()):
+            return option + text[len(name):]
+    return text
+
+
 def run_main(group, argv=None) -> int:
     """Run the click group with the project's exit-status contract.
 
@@ -406,7 +427,8 @@ def _run(group, argv) -> int:
         click.echo(f"guideride: error: {_one_line(exc.format_message())}", err=True)
         return 2 if exc.exit_code == 2 else (exc.exit_code or 1)
     except GuiderideError as exc:
-        click.echo(f"guideride: error: {_one_line(exc)}", err=True)
+        typed = sys.argv[1:] if argv is None else argv
+        click.echo(f"guideride: error: {_one_line(as_typed(exc, typed))}", err=True)
         return 2
     except KeyboardInterrupt:
         click.echo("guideride: interrupted", err=True)

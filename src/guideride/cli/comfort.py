@@ -105,10 +105,12 @@ def _summary_lines(d: dict, head: str) -> list[str]:
               help="A for omega2, K for omega2.8 (bare number: SI).")
 @click.option("--roughness-speed", "rspeed", default=None,
               help="Speed at which a temporal (f_hz) roughness table was measured.")
-@click.option("--walls", default=None, metavar="|".join(RANDOM),
+@click.option("--walls", default=None, metavar="|".join(RANDOM + BEAM),
               help="As for guideride spectrum: left | right: one rough wall, the other "
                    f"smooth (eq. 48; one = left); two: both rough (eq. 47), independent "
-                   f"unless --coherence.  [default: {DEFAULT_RANDOM}]")
+                   f"unless --coherence; beam: the centre guide beam (the default and the "
+                   f"only word of configuration bogie-centre).  [default: {DEFAULT_RANDOM}, "
+                   f"beam for bogie-centre]")
 @click.option("--coherence", default=None, type=float, callback=coherence_value,
               help="Real signed coherence of the two walls in [-1, 1] (with --walls two; "
                    "default 0, independent).")
