@@ -129,22 +129,11 @@ def run_route_file(route_file, *, params_file=None, preset_name=None, speed=None
     check_outputs(_input_files(route_file, params_file, route),
                   {"--csv": csv_file} if steady else
                   {"--csv": csv_file, "--netcdf": netcdf, "--plot": plot})
-    if not steady:
-        from ._common import check_plot
-
-        check_plot(plot)  # before the run: an unknown suffix failed after it
     if steady:
         with _named(route_file):
             return _steady(route, params, model_kind, run.get("slip", "complete"), as_json,
                            csv_file)
-    for path, what in ((netcdf, "--netcdf"), (csv_file, "--csv"), (plot, "--plot")):
-        if path is not None:
-            from .._io import check_writable
-
-            try:
-                check_writable(path)
-            except Exception as exc:  # noqa: BLE001 - named and exit 2
-                raise BadInput(f"{what} {path}: {exc}") from None
+    _check_run_outputs(netcdf, csv_file, plot)
     with _named(route_file):
         res = run_route(route, params, netcdf=netcdf,
                         progress=sys.stderr if progress else None)
@@ -161,6 +150,21 @@ def run_route_file(route_file, *, params_file=None, preset_name=None, speed=None
                    "vehicle": res.params.name, **d})
     else:
         click.echo(_text(res, d))
+
+
+def _check_run_outputs(netcdf, csv_file, plot) -> None:
+    """Before a run: the figure's suffix (an unknown one failed after the run) and every
+    output's directory writable, each refused naming its option (exit 2)."""
+    from .._io import check_writable
+    from ._common import check_plot
+
+    check_plot(plot)
+    for path, what in ((netcdf, "--netcdf"), (csv_file, "--csv"), (plot, "--plot")):
+        if path is not None:
+            try:
+                check_writable(path)
+            except Exception as exc:  # noqa: BLE001 - named and exit 2
+                raise BadInput(f"{what} {path}: {exc}") from None
 
 
 def table_route_file(route, route_file, params, *, as_json=False, csv_file=None, netcdf=None,
@@ -197,7 +201,6 @@ def table_route_file(route, route_file, params, *, as_json=False, csv_file=None,
     """
     import sys
 
-    from .._io import check_writable
     from ..guideway.table_route import run_table_route
 
     config = params.configuration
@@ -210,16 +213,7 @@ def table_route_file(route, route_file, params, *, as_json=False, csv_file=None,
             return _steady(route, params, model_kind, "complete", as_json, csv_file)
     check_outputs(_input_files(route_file, None, route), {"--netcdf": netcdf,
                                                           "--csv": csv_file, "--plot": plot})
-    if plot is not None:
-        from ._common import check_plot
-
-        check_plot(plot)  # before the run
-    for path, what in ((netcdf, "--netcdf"), (csv_file, "--csv"), (plot, "--plot")):
-        if path is not None:
-            try:
-                check_writable(path)
-            except Exception as exc:  # noqa: BLE001 - named and exit 2
-                raise BadInput(f"{what} {path}: {exc}") from None
+    _check_run_outputs(netcdf, csv_file, plot)
     with _named(route_file):
         res = run_table_route(route, params, netcdf=netcdf,
                               progress=sys.stderr if progress else None)

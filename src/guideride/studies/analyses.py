@@ -456,13 +456,12 @@ def refuse_toppling(batch: CaseBatch) -> None:
                         for k, v in batch.values.items()})
 
 
-def _table_values(batch: CaseBatch) -> dict:
-    """The cases' parameters (N,) [SI] of another configuration, each checked by its
-    key's rules (:class:`~guideride.vehicle.configurations.ConfigurationParameters`:
-    the first bad value raises its ParameterError)."""
+def _checked_values(batch: CaseBatch, keys) -> dict:
+    """The batch's varied values (N,) [SI] by key, every value checked against its key's
+    rule in one vectorised pass; the first bad one raises the ParameterError that
+    :func:`guideride.vehicle.keys.check_value` gives it."""
     from ..vehicle.keys import SI_RANGE, check_value
 
-    keys = batch.base.spec.all_keys(batch.base.roll)
     out = {}
     for k, v in batch.values.items():
         a = np.asarray(v, dtype=float).reshape(len(batch))
@@ -478,30 +477,25 @@ def _table_values(batch: CaseBatch) -> dict:
     return out
 
 
+def _table_values(batch: CaseBatch) -> dict:
+    """The cases' parameters (N,) [SI] of another configuration, each checked by its
+    key's rules (:class:`~guideride.vehicle.configurations.ConfigurationParameters`:
+    the first bad value raises its ParameterError)."""
+    keys = batch.base.spec.all_keys(batch.base.roll)
+    return _checked_values(batch, keys)
+
+
 def _vehicle_values(batch: CaseBatch) -> dict:
     """The cases' vehicle parameters (N,) [SI], each checked as the parameter set
     checks it (:func:`guideride.vehicle.keys.check_value`: the first bad value raises its
     ParameterError); Table 3 groups go through :meth:`CaseBatch.vehicles`."""
     from ..model.nondim import classify
-    from ..vehicle.keys import SI_RANGE, check_value
     from ..vehicle.parameters import VEHICLE_KEYS
 
     if not all(classify(k) == ("dimensional", k) for k in batch.values):
         vs = batch.vehicles()
         return {k: np.array([getattr(v, k) for v in vs], dtype=float) for k in VEHICLE_KEYS}
-    out = {}
-    for k, v in batch.values.items():
-        a = np.asarray(v, dtype=float).reshape(len(batch))
-        rule = VEHICLE_KEYS[k].rule
-        ok = np.isfinite(a) & (np.abs(a) <= SI_RANGE[1])
-        if rule == "positive":
-            ok &= (a > 0) & (a >= SI_RANGE[0])
-        elif rule == "nonnegative":
-            ok &= a >= 0
-        for x in a[~ok]:
-            check_value(k, VEHICLE_KEYS[k], float(x))
-        out[k] = a
-    return out
+    return _checked_values(batch, VEHICLE_KEYS)
 
 
 def _spectra(batch: CaseBatch):
