@@ -242,7 +242,7 @@ def test_cli_csv_has_one_row_per_state(tmp_path, capsys):
 
 
 @pytest.mark.parametrize("extra, word", [(["--vary", "b_w=1:2"], "--vary"),
-                                          (["--plot", "x.png"], "--plot"),
+                                          (["--plot", "x.txt"], "--plot"),
                                           (["--speeds", "0:3"], "--speeds")])
 def test_cli_bad_input_exits_2_with_one_line(extra, word, tmp_path, monkeypatch, capsys):
     monkeypatch.chdir(tmp_path)

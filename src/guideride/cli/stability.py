@@ -143,7 +143,6 @@ def stability_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file, 
     if V[0] <= 0:
         raise ParameterError("--speeds", f"the speeds must be > 0 m/s, got {V[0]:g}")
     if click.get_current_context().meta.get(CONTACT_STATES):
-        _airtrans_only(p, "--contact-states")
         return _contact_states(p, V, dof, as_json, vary, csv_file, plot_file, locus_file)
     axes = [_vary_axis(t) for t in vary]
     if len(axes) == 2 and axes[0][0] == axes[1][0]:
@@ -219,14 +218,21 @@ CONTACT_STATES = "guideride.stability.contact_states"
 
 
 def _contact_states(p, V, dof, as_json, vary, csv_file, plot_file, locus_file) -> None:
-    """``--contact-states``: the table of :mod:`guideride.analysis.stability.contact_states`."""
+    """``--contact-states``: the table of :mod:`guideride.analysis.stability.contact_states`
+    (any layout: :mod:`guideride.analysis.stability.contact_tables`)."""
     from ..analysis.stability.contact_states import contact_state_table
 
-    for given, opt in ((vary, "--vary"), (plot_file, "--plot"), (locus_file, "--root-locus")):
+    for given, opt in ((vary, "--vary"), (locus_file, "--root-locus")):
         if given:
             raise BadInput(f"--contact-states: cannot be combined with {opt} (it takes "
-                           "--speeds, --dof, --json, --csv and the vehicle options)")
+                           "--speeds, --dof, --json, --csv, --plot and the vehicle options)")
     t = contact_state_table(p, V, dof=dof)
+    if plot_file:
+        from ..plotting import new_axes, save_figure
+
+        fig, ax = new_axes()
+        t.plot(ax)
+        save_figure(fig, plot_file)
     if csv_file:
         d = t.to_dict()["states"]
         write_csv(csv_file, ["contact", "stops", "lagged", "max_real_1_s", "at_speed_m_s",
@@ -239,7 +245,7 @@ def _contact_states(p, V, dof, as_json, vary, csv_file, plot_file, locus_file) -
         echo_json(t.to_dict())
         return
     click.echo(t.table())
-    if not t.relaxation_length > 0:
+    if t.elements is None and not t.relaxation_length > 0:
         click.echo("  (no lagged states: the tyres have no relaxation length; give one "
                    "with [tyre] relaxation_length in --params FILE)")
 

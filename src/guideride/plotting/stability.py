@@ -130,7 +130,7 @@ def plot_contact_states(table, ax=None, *, only_growing: bool = True):
                   fontsize=max(3.0, min(8.0, 400.0 / max(rows.size, 1))))
     ax.invert_yaxis()
     ax.set_xlabel("speed V [m/s]")
-    ax.set_title(f"{table.vehicle} {table.dof}-DOF contact states (not equilibria: an "
+    ax.set_title(f"{table.vehicle} {table.dof}-DOF contact states\n(not equilibria: an "
                  "explanation, not a proof)", fontsize="small")
     return ax
 

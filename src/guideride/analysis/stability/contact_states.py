@@ -27,6 +27,10 @@ stable with some unstable). Use the table as an explanation of what the time dom
 shows, not as a proof.
 
 The all-contact, no-stop, no-lag state is today's linear model (:func:`guideride.linearize`).
+
+Another layout (the bogie layouts, a model file's vehicle) has its contact elements found
+from its element table and laws (:mod:`.contact_tables`); :func:`contact_state_table`,
+:func:`contact_state_matrix` and :func:`all_contact_states` hand such a vehicle over to it.
 """
 
 from __future__ import annotations
@@ -41,6 +45,7 @@ from ...model.equations import NonlinearModel
 from ...model.laws import nonlinear_laws
 from ...model.table import ELEMENT_NAMES, SLIPS, STATE_NAMES_4, STATE_NAMES_6, x_star
 from ...units import FOOT
+from ...vehicle.configurations import configuration_of
 from ...vehicle.law_tables import law_parameters
 from ...vehicle.parameters import VehicleParameters
 
@@ -116,7 +121,8 @@ def _relaxation_length(params: VehicleParameters) -> float:
 
 def all_contact_states(params: VehicleParameters) -> list[ContactState]:
     """Every contact state of a vehicle: 16 wheel sets x 4 stop sets, x 4 lag sets
-    where the tyres have a relaxation length (else no tyre lags).
+    where the tyres have a relaxation length (else no tyre lags). Another layout's
+    (a bogie layout, a model file's): :func:`.contact_tables.table_contact_states`.
 
     Parameters
     ----------
@@ -131,6 +137,10 @@ def all_contact_states(params: VehicleParameters) -> list[ContactState]:
     >>> all_contact_states(gr.airtrans())[0].label
     'wheels fl,fr,rl,rr; stops -; lag -'
     """
+    if configuration_of(params) != "airtrans":  # any other element table
+        from .contact_tables import table_contact_states
+
+        return list(table_contact_states(params))
     lags = _subsets(TYRES)[::-1] if _relaxation_length(params) > 0 else [()]
     return [ContactState(w, s, lg) for lg in lags for s in _subsets(STOPS)[::-1]
             for w in _subsets(WHEELS)]
@@ -166,7 +176,8 @@ def _check(params, dof, slip):
 
 def contact_state_matrix(params: VehicleParameters, state: ContactState | None = None, *,
                          dof: int = 6, slip: str = "report") -> np.ndarray:
-    """The state matrix of one contact state at the vehicle's speed ``params.V``.
+    """The state matrix of one contact state at the vehicle's speed ``params.V``
+    (another layout's: :func:`.contact_tables.table_state_matrix`).
 
     Parameters
     ----------
@@ -192,14 +203,18 @@ def contact_state_matrix(params: VehicleParameters, state: ContactState | None =
     >>> bool(np.allclose(A, gr.linearize(gr.airtrans()).A))
     True
     """
+    if configuration_of(params) != "airtrans":  # any other element table
+        from .contact_tables import table_state_matrix
+
+        return table_state_matrix(params, state, dof=dof, slip=slip)
     state = ContactState() if state is None else state
     _check(params, dof, slip)
     model = NonlinearModel(params, nonlinear_laws(params), dof=dof, slip=slip)
-    return _matrices(_parts([model]), _slopes(model, state), state, [params.V],
+    return _matrices(state_parts([model]), _slopes(model, state), state, [params.V],
                      _relaxation_length(params))[0]
 
 
-def _parts(models):
+def state_parts(models):
     """What the state matrices over the speeds share: ``n``, ``M^-1``, ``P b``, ``a_z T``,
     and ``a_v T`` at each speed, shape (S, E, n) (only the slip rows depend on V)."""
     m0 = models[0]
@@ -210,9 +225,6 @@ def _parts(models):
 
 def _matrices(parts, k, state, V, sigma) -> np.ndarray:
     """The state matrices at the speeds ``V`` (S,), shape (S, 2 n + L, 2 n + L)."""
-    n, Minv, Pb, Az, Av = parts
-    V = np.asarray(V, dtype=float)
-    Bk = Pb * k[None, :]                               # (n, E)
     lagged_elems = []
     for tyre in state.lagged:
         ax = _AXLE[tyre]
@@ -220,7 +232,31 @@ def _matrices(parts, k, state, V, sigma) -> np.ndarray:
     if state.lagged and not sigma > 0:
         raise ParameterError("lagged", "the tyres have no relaxation length ([tyre] "
                                        "relaxation_length = 0): no tyre can lag")
-    quasi = np.ones(len(ELEMENT_NAMES), dtype=bool)
+    return lag_matrices(parts, k, lagged_elems, V, [sigma] * len(lagged_elems))
+
+
+def lag_matrices(parts, k, lagged_elems, V, sigmas) -> np.ndarray:
+    """The state matrices of one contact state at the speeds ``V`` (S,) [m/s], shape
+    (S, 2 n + L, 2 n + L), from the slopes ``k`` (E,) and the lagged tyres.
+
+    Parameters
+    ----------
+    parts : tuple
+        What the speeds share (``n``, ``M^-1``, ``P b``, ``a_z T``, ``a_v T`` per speed).
+    k : ndarray, shape (E,)
+        Each element's slope in the state [N or N m per element unit].
+    lagged_elems : list of list of int
+        The elements of each lagged tyre (they share one lag state: their argument rows
+        are the same; the first one's is used).
+    V : ndarray, shape (S,)
+        The speeds [m/s].
+    sigmas : list of float
+        Each lagged tyre's relaxation length [m].
+    """
+    n, Minv, Pb, Az, Av = parts
+    V = np.asarray(V, dtype=float)
+    Bk = Pb * k[None, :]                               # (n, E)
+    quasi = np.ones(k.size, dtype=bool)
     for els in lagged_elems:
         quasi[els] = False
     L = len(lagged_elems)
@@ -229,8 +265,8 @@ def _matrices(parts, k, state, V, sigma) -> np.ndarray:
     MB = Minv @ Bk[:, quasi]
     A[:, n:2 * n, :n] = MB @ Az[quasi]
     A[:, n:2 * n, n:2 * n] = MB @ Av[:, quasi]
-    rate = V / sigma if L else np.zeros_like(V)
     for j, els in enumerate(lagged_elems):
+        rate = V / sigmas[j]
         A[:, n:2 * n, 2 * n + j] = Minv @ Bk[:, els].sum(axis=1)
         e = els[0]  # the force's and the torque's slip are the same row of the table
         A[:, 2 * n + j, :n] = rate[:, None] * Az[e]
@@ -272,7 +308,18 @@ class ContactStateTable:
     vehicle : str
         The vehicle's name.
     relaxation_length : float
-        The tyres' relaxation length [m] (0: no state lags).
+        The tyres' relaxation length [m] (0: no state lags; a layout's largest).
+    elements : dict, optional
+        A layout other than AIRTRANS (:mod:`.contact_tables`): its contact elements,
+        each label -> its element names (``wheels``, ``stops``, ``tyres``) and the
+        ``mirror`` image of each wheel (``None``: the table has no mirror symmetry).
+    folded : int
+        How many states were left out as the mirror image of one listed.
+    mirrors : tuple, optional
+        For each state, the ``contact`` of its mirror image, where it was folded
+        into this one (``None``: its own mirror image, or none folded).
+    enumeration : str
+        What the enumeration left out beyond the mirror images ("" where nothing).
     """
 
     states: tuple
@@ -284,6 +331,10 @@ class ContactStateTable:
     slip: str
     vehicle: str
     relaxation_length: float = 0.0
+    elements: dict | None = None
+    folded: int = 0
+    mirrors: tuple | None = None
+    enumeration: str = ""
 
     NOTE = ("a contact state is generally not an equilibrium, and its eigenvalues do not "
             "settle the stability of the switching system: an explanation, not a proof")
@@ -329,16 +380,19 @@ class ContactStateTable:
 
     def __repr__(self) -> str:
         v = self.speeds
+        folded = "" if self.elements is None else \
+            f" ({self.folded} mirror images folded)"
         return (f"ContactStateTable: {self.vehicle!r} {self.dof}-DOF, slip {self.slip}, "
-                f"{len(self.states)} states, V {v[0]:.4g}-{v[-1]:.4g} m/s ({v.size} pts), "
-                f"{int(self.unstable.sum())} with a growing mode")
+                f"{len(self.states)} states{folded}, V {v[0]:.4g}-{v[-1]:.4g} m/s "
+                f"({v.size} pts), {int(self.unstable.sum())} with a growing mode")
 
     def to_dict(self) -> dict:
         """The CLI's JSON: ``vehicle``, ``dof``, ``slip``, ``speeds_m_s``, ``note`` and
         ``states`` (each ``contact``, ``stops``, ``lagged``, ``max_real_1_s``,
         ``at_speed_m_s``, ``mode``, ``unstable_speeds_m_s``: bands ``[lo, hi]`` of grid
-        speeds)."""
-        return {
+        speeds). A layout other than AIRTRANS adds ``contact_elements``,
+        ``folded_mirror_images``, ``enumeration`` and each state's ``mirror``."""
+        out = {
             "vehicle": self.vehicle, "dof": self.dof, "slip": self.slip,
             "relaxation_length_m": self.relaxation_length,
             "speeds_m_s": self.speeds.tolist(), "note": self.NOTE,
@@ -347,6 +401,12 @@ class ContactStateTable:
                         "mode": self.worst_mode[i],
                         "unstable_speeds_m_s": self.unstable_speeds(i)}
                        for i, s in enumerate(self.states)]}
+        if self.elements is not None:
+            out.update(contact_elements=self.elements, folded_mirror_images=self.folded,
+                       enumeration=self.enumeration or "every combination")
+            for i, row in enumerate(out["states"]):
+                row["mirror"] = None if self.mirrors is None else self.mirrors[i]
+        return out
 
     def to_xarray(self):
         """``max_real`` [1/s] over (``state``, ``speed``) as an ``xarray.Dataset``.
@@ -393,8 +453,11 @@ class ContactStateTable:
         only_unstable : bool
             List only the states with a growing mode.
         """
-        lines = [repr(self), f"note: {self.NOTE}",
-                 f"{'contact':<12} {'stops':<11} {'lagged':<11} {'max Re [1/s]':>12} "
+        wc, ws, wl = (max(w, 1 + max((len(",".join(getattr(s, a))) for s in self.states),
+                                     default=0))
+                      for w, a in ((12, "contact"), (11, "stops"), (11, "lagged")))
+        lines = [repr(self), f"note: {self.NOTE}", *self._layout_lines(),
+                 f"{'contact':<{wc}} {'stops':<{ws}} {'lagged':<{wl}} {'max Re [1/s]':>12} "
                  f"{'at [m/s]':>9}  mode / unstable speeds [m/s]"]
         for i, s in enumerate(self.states):
             if only_unstable and not self.unstable[i]:
@@ -402,10 +465,29 @@ class ContactStateTable:
             bands = self.unstable_speeds(i)
             where = ("unstable " + ", ".join(f"{a:.4g}-{b:.4g}" for a, b in bands)
                      if bands else "stable" if self.peak[i] < 0 else "neutral")
-            lines.append(f"{','.join(s.contact) or '-':<12} {','.join(s.stops) or '-':<11} "
-                         f"{','.join(s.lagged) or '-':<11} {self.peak[i]:12.4g} "
+            lines.append(f"{','.join(s.contact) or '-':<{wc}} {','.join(s.stops) or '-':<{ws}} "
+                         f"{','.join(s.lagged) or '-':<{wl}} {self.peak[i]:12.4g} "
                          f"{self.worst_speed[i]:9.4g}  {self.worst_mode[i]}; {where}")
         return "\n".join(lines)
+
+    def _layout_lines(self) -> list[str]:
+        """A layout's contact elements, what was folded and what the enumeration left out."""
+        if self.elements is None:
+            return []
+        e = self.elements
+        out = []
+        for kind, words in (("wheels", "guidewheels (contact)"), ("stops", "stops"),
+                            ("tyres", "tyres that can lag")):
+            items = e[kind]
+            out.append(f"{words}: " + (", ".join(
+                f"{k} = {'/'.join(v) if isinstance(v, list) else v}"
+                for k, v in items.items()) if items else "none"))
+        if not (e["wheels"] or e["stops"] or e["tyres"]):
+            out.append("no contact elements: the table has the one all-linear state")
+        mirror = "no mirror symmetry found" if e["mirror"] is None else \
+            f"{self.folded} mirror images (left <-> right) folded: the same matrix"
+        out.append(f"{mirror}; enumeration: {self.enumeration or 'every combination'}")
+        return out
 
 
 def _describe(lam: complex, vec: np.ndarray, S: np.ndarray, names) -> str:
@@ -419,7 +501,9 @@ def _describe(lam: complex, vec: np.ndarray, S: np.ndarray, names) -> str:
 
 def contact_state_table(params: VehicleParameters, speeds=None, *, dof: int = 6,
                         slip: str = "report", states=None) -> ContactStateTable:
-    """The eigenvalues of each contact state (:func:`all_contact_states`) over a speed sweep.
+    """The eigenvalues of each contact state (:func:`all_contact_states`) over a speed sweep
+    (another layout's: :func:`.contact_tables.table_contact_state_table`, the mirror images
+    folded).
 
     Parameters
     ----------
@@ -450,20 +534,53 @@ def contact_state_table(params: VehicleParameters, speeds=None, *, dof: int = 6,
     if V.ndim != 1 or V.size == 0 or not np.all(np.isfinite(V)) or np.any(V <= 0):
         raise ParameterError("speeds", f"must be finite speeds > 0 m/s, got {V!r}")
     _check(params.replace(V=float(V[0])), dof, slip)
+    if configuration_of(params) != "airtrans":  # any other element table
+        from .contact_tables import table_contact_state_table
+
+        return table_contact_state_table(params, V, dof=dof, slip=slip, states=states)
     states = tuple(all_contact_states(params) if states is None else states)
     sigma = _relaxation_length(params)
     models = []
     for v in V:
         pv = params.replace(V=float(v))
         models.append(NonlinearModel(pv, nonlinear_laws(pv), dof=dof, slip=slip))
-    parts = _parts(models)
+    parts = state_parts(models)
     S = _normalization(params, dof)
     names = STATE_NAMES_6 if dof == 6 else STATE_NAMES_4
-    g = np.empty((len(states), V.size))
-    worst_mode, worst_speed = [], np.empty(len(states))
-    for i, s in enumerate(states):
-        k = _slopes(models[0], s)
-        A = _matrices(parts, k, s, V, sigma)
+    g, worst_mode, worst_speed = sweep_states(
+        (_matrices(parts, _slopes(models[0], s), s, V, sigma) for s in states), len(states),
+        V, S, names)
+    return ContactStateTable(states, V, g, worst_mode, worst_speed, dof, slip,
+                             params.name, sigma)
+
+
+def sweep_states(matrices, count: int, V: np.ndarray, S: np.ndarray, names):
+    """The largest real part of each state's eigenvalues over the speeds, and its worst mode.
+
+    Parameters
+    ----------
+    matrices : iterable of ndarray, shape (S, N, N)
+        Each state's matrices at the speeds ``V``.
+    count : int
+        How many states.
+    V : ndarray, shape (S,)
+        The speeds [m/s].
+    S : ndarray, shape (n,)
+        The coordinates' normalisation (the mode's description).
+    names : tuple of str
+        The coordinates.
+
+    Returns
+    -------
+    max_real : ndarray, shape (count, S)
+        [1/s], a real part within :data:`NEUTRAL_RTOL` of the largest |eigenvalue| as 0.
+    worst_mode : tuple of str
+    worst_speed : ndarray, shape (count,)
+        [m/s].
+    """
+    g = np.empty((count, V.size))
+    worst_mode, worst_speed = [], np.empty(count)
+    for i, A in enumerate(matrices):
         lam = np.linalg.eigvals(A)
         re = lam.real.copy()
         scale = np.abs(lam).max(axis=1, keepdims=True)
@@ -475,5 +592,4 @@ def contact_state_table(params: VehicleParameters, speeds=None, *, dof: int = 6,
         lk, vk = np.linalg.eig(A[kk])  # the eigenvector of the worst one only
         jj = int(np.argmin(np.abs(lk - lam[kk, j[kk]])))
         worst_mode.append(_describe(complex(lk[jj]), vk[:, jj], S, names))
-    return ContactStateTable(states, V, g, tuple(worst_mode), worst_speed, dof, slip,
-                             params.name, sigma)
+    return g, tuple(worst_mode), worst_speed
