@@ -48,6 +48,11 @@ EXCEPTIONS = {
         {"to_xarray", "plot"}, "the band table of a Spectrum, which has both"),
     "guideride.analysis.stability.contact_states.ContactState": (
         {"to_xarray", "plot"}, "one state of a ContactStateTable, which has both"),
+    "guideride.analysis.stability.contact_tables.TableContactState": (
+        {"to_xarray", "plot"}, "one state of a ContactStateTable, which has both"),
+    "guideride.analysis.stability.contact_tables.ContactElements": (
+        {"to_xarray", "plot"}, "a layout's contact elements (labels -> element names), an "
+                               "input of its ContactStateTable, which has both"),
     "guideride.analysis.stability.tracking.Crossing": (
         {"to_xarray", "plot"}, "one stability crossing of an EigenTrack, which has both"),
     "guideride.report.compare.Table": (
