@@ -90,8 +90,9 @@ def _modes(tr: st.EigenTrack) -> list[dict]:
 @click.option("--contact-states", is_flag=True, expose_value=False,
               callback=lambda ctx, param, value: ctx.meta.__setitem__(CONTACT_STATES, value),
               help="The eigenvalues of each contact state (guidewheels in contact, "
-                   "guidebar stops touched, tyres lagged) over --speeds: not equilibria, "
-                   "an explanation and not a proof of the switching system's stability.")
+                   "guidebar or bump stops touched, tyres lagged; any layout, mirror "
+                   "images folded) over --speeds: not equilibria, an explanation and not "
+                   "a proof of the switching system's stability.")
 @click.option("--speeds", default=None,
               help="Speed sweep LO:HI[:N], linear, or V1,V2,... (bare numbers m/s; default "
                    "'0.5 ft/s:100 ft/s:200').")
