@@ -58,7 +58,9 @@ def _vehicles():
     side, centre = generic_bogie_side(), generic_bogie_centre()
     return {"side": side, "centre": centre, "side-no-roll": _no_roll(side),
             "side-full": _full(side), "centre-full": _full(centre),
-            "model-side": model_vehicle(dumps_model(_full(side)), name="side.toml")}
+            "model-side": model_vehicle(dumps_model(_full(side)), name="side.toml"),
+            "side-stops": side.replace(c_g=3000.0, sy_clearance=0.03, k_sy_stop=1.0e6),
+            "centre-stops": centre.replace(c_g=3000.0, sy_clearance=0.03, k_sy_stop=1.0e6)}
 
 
 VEHICLES = _vehicles()
@@ -188,6 +190,35 @@ def test_a_wheel_off_its_wall_takes_away_its_spring_and_its_damper(off, centre, 
     el = contact_elements(NonlinearModel(p))
     np.testing.assert_allclose(table_state_matrix(p, TableContactState(el.mirrored(on))), A,
                                rtol=1e-12, atol=1e-12 * scale)
+
+
+@settings(max_examples=25, deadline=None)
+@given(off=hst.sets(hst.sampled_from(WHEELS8)), stops=hst.sets(hst.sampled_from(("1", "2"))),
+       centre=hst.booleans(), V=hst.floats(0.5, 30.0))
+def test_the_state_matrix_is_the_nonlinear_models_jacobian_inside_the_state(off, stops,
+                                                                             centre, V):
+    """The nonlinear right-hand side (guidewheel laws with contact loss, gated dampers,
+    the bump stop's dead band), moved into the state by offsets of the element arguments
+    (a wheel's beyond its contact, a stop's beyond its clearance), is affine there: its
+    Jacobian by central differences is the state's matrix."""
+    p = VEHICLES["centre-stops" if centre else "side-stops"].replace(V=V)
+    t = element_table(p)
+    offset = np.zeros(t.E)
+    for w in off:
+        offset[t.names.index(f"k_g_{w}")] = 0.1     # 10 cm beyond the wheel's contact
+    for i in stops:
+        offset[t.names.index(f"k_sy_{i}")] = 0.05   # beyond the 3 cm clearance
+    model = NonlinearModel(p, "nonlinear", arg_offset=offset)
+    n, h = t.n, 1e-6
+    u = np.zeros(t.m)
+    J = np.empty((2 * n, 2 * n))
+    for j in range(2 * n):
+        dx = np.zeros(2 * n)
+        dx[j] = h
+        J[:, j] = (model.rhs(0.0, dx, u) - model.rhs(0.0, -dx, u)) / (2 * h)
+    state = TableContactState(tuple(w for w in WHEELS8 if w not in off), tuple(sorted(stops)))
+    A = table_state_matrix(p, state)
+    np.testing.assert_allclose(J, A, rtol=0, atol=1e-6 * np.abs(A).max())
 
 
 def test_a_table_without_contact_elements_has_one_state():
