@@ -27,6 +27,10 @@ stable with some unstable). Use the table as an explanation of what the time dom
 shows, not as a proof.
 
 The all-contact, no-stop, no-lag state is today's linear model (:func:`guideride.linearize`).
+
+Another layout (the bogie layouts, a model file's vehicle) has its contact elements found
+from its element table and laws (:mod:`.contact_tables`); :func:`contact_state_table`,
+:func:`contact_state_matrix` and :func:`all_contact_states` hand such a vehicle over to it.
 """
 
 from __future__ import annotations
@@ -41,11 +45,22 @@ from ...model.equations import NonlinearModel
 from ...model.laws import nonlinear_laws
 from ...model.table import ELEMENT_NAMES, SLIPS, STATE_NAMES_4, STATE_NAMES_6, x_star
 from ...units import FOOT
+from ...vehicle.configurations import configuration_of
 from ...vehicle.law_tables import law_parameters
 from ...vehicle.parameters import VehicleParameters
+from .contact_tables import (
+    NEUTRAL_RTOL,
+    ContactStateTable,
+    lag_matrices,
+    state_parts,
+    sweep_states,
+    table_contact_state_table,
+    table_contact_states,
+    table_state_matrix,
+)
 
 __all__ = ["ContactState", "ContactStateTable", "all_contact_states", "contact_state_matrix",
-           "contact_state_table", "WHEELS", "STOPS", "TYRES"]
+           "contact_state_table", "WHEELS", "STOPS", "TYRES", "NEUTRAL_RTOL"]
 
 #: The guidewheels, by their K1 elements (``k1_fl`` ...): front/rear, left/right.
 WHEELS = ("fl", "fr", "rl", "rr")
@@ -56,10 +71,6 @@ TYRES = ("front", "rear")
 _AXLE = {"front": "f", "rear": "r"}
 #: The mirror image (left <-> right) of each guidewheel.
 MIRROR = {"fl": "fr", "fr": "fl", "rl": "rr", "rr": "rl"}
-#: A real part within this fraction of the largest |eigenvalue| of the state counts as
-#: neutral (0), not growing: the free lateral motion of a vehicle without contact has
-#: eigenvalues at 0 that rounding moves by about this much.
-NEUTRAL_RTOL = 1e-7
 
 
 @dataclass(frozen=True, order=True)
@@ -116,7 +127,8 @@ def _relaxation_length(params: VehicleParameters) -> float:
 
 def all_contact_states(params: VehicleParameters) -> list[ContactState]:
     """Every contact state of a vehicle: 16 wheel sets x 4 stop sets, x 4 lag sets
-    where the tyres have a relaxation length (else no tyre lags).
+    where the tyres have a relaxation length (else no tyre lags). Another layout's
+    (a bogie layout, a model file's): :func:`.contact_tables.table_contact_states`.
 
     Parameters
     ----------
@@ -131,6 +143,8 @@ def all_contact_states(params: VehicleParameters) -> list[ContactState]:
     >>> all_contact_states(gr.airtrans())[0].label
     'wheels fl,fr,rl,rr; stops -; lag -'
     """
+    if configuration_of(params) != "airtrans":  # any other element table
+        return list(table_contact_states(params))
     lags = _subsets(TYRES)[::-1] if _relaxation_length(params) > 0 else [()]
     return [ContactState(w, s, lg) for lg in lags for s in _subsets(STOPS)[::-1]
             for w in _subsets(WHEELS)]
@@ -166,7 +180,8 @@ def _check(params, dof, slip):
 
 def contact_state_matrix(params: VehicleParameters, state: ContactState | None = None, *,
                          dof: int = 6, slip: str = "report") -> np.ndarray:
-    """The state matrix of one contact state at the vehicle's speed ``params.V``.
+    """The state matrix of one contact state at the vehicle's speed ``params.V``
+    (another layout's: :func:`.contact_tables.table_state_matrix`).
 
     Parameters
     ----------
@@ -192,27 +207,17 @@ def contact_state_matrix(params: VehicleParameters, state: ContactState | None =
     >>> bool(np.allclose(A, gr.linearize(gr.airtrans()).A))
     True
     """
+    if configuration_of(params) != "airtrans":  # any other element table
+        return table_state_matrix(params, state, dof=dof, slip=slip)
     state = ContactState() if state is None else state
     _check(params, dof, slip)
     model = NonlinearModel(params, nonlinear_laws(params), dof=dof, slip=slip)
-    return _matrices(_parts([model]), _slopes(model, state), state, [params.V],
+    return _matrices(state_parts([model]), _slopes(model, state), state, [params.V],
                      _relaxation_length(params))[0]
-
-
-def _parts(models):
-    """What the state matrices over the speeds share: ``n``, ``M^-1``, ``P b``, ``a_z T``,
-    and ``a_v T`` at each speed, shape (S, E, n) (only the slip rows depend on V)."""
-    m0 = models[0]
-    t = m0.table
-    Av = np.stack([m.table.a_v @ m.T for m in models])
-    return (m0.n, np.linalg.inv(m0.M), m0.P @ t.b, t.a_z @ m0.T, Av)
 
 
 def _matrices(parts, k, state, V, sigma) -> np.ndarray:
     """The state matrices at the speeds ``V`` (S,), shape (S, 2 n + L, 2 n + L)."""
-    n, Minv, Pb, Az, Av = parts
-    V = np.asarray(V, dtype=float)
-    Bk = Pb * k[None, :]                               # (n, E)
     lagged_elems = []
     for tyre in state.lagged:
         ax = _AXLE[tyre]
@@ -220,23 +225,7 @@ def _matrices(parts, k, state, V, sigma) -> np.ndarray:
     if state.lagged and not sigma > 0:
         raise ParameterError("lagged", "the tyres have no relaxation length ([tyre] "
                                        "relaxation_length = 0): no tyre can lag")
-    quasi = np.ones(len(ELEMENT_NAMES), dtype=bool)
-    for els in lagged_elems:
-        quasi[els] = False
-    L = len(lagged_elems)
-    A = np.zeros((V.size, 2 * n + L, 2 * n + L))
-    A[:, :n, n:2 * n] = np.eye(n)
-    MB = Minv @ Bk[:, quasi]
-    A[:, n:2 * n, :n] = MB @ Az[quasi]
-    A[:, n:2 * n, n:2 * n] = MB @ Av[:, quasi]
-    rate = V / sigma if L else np.zeros_like(V)
-    for j, els in enumerate(lagged_elems):
-        A[:, n:2 * n, 2 * n + j] = Minv @ Bk[:, els].sum(axis=1)
-        e = els[0]  # the force's and the torque's slip are the same row of the table
-        A[:, 2 * n + j, :n] = rate[:, None] * Az[e]
-        A[:, 2 * n + j, n:2 * n] = rate[:, None] * Av[:, e]
-        A[:, 2 * n + j, 2 * n + j] = -rate
-    return A
+    return lag_matrices(parts, k, lagged_elems, V, [sigma] * len(lagged_elems))
 
 
 def _normalization(params, dof) -> np.ndarray:
@@ -247,179 +236,11 @@ def _normalization(params, dof) -> np.ndarray:
     return np.array([full[s] for s in names])
 
 
-@dataclass(frozen=True, eq=False)
-class ContactStateTable:
-    """The eigenvalues of every contact state over a speed sweep.
-
-    Attributes
-    ----------
-    states : tuple of ContactState
-        The states, all wheels in contact first.
-    speeds : ndarray, shape (npts,)
-        The speed sweep [m/s].
-    max_real : ndarray, shape (nstates, npts)
-        Largest real part of each state's eigenvalues at each speed [1/s]; a real part
-        within :data:`NEUTRAL_RTOL` of the state's largest |eigenvalue| is taken as 0.
-    worst_mode : tuple of str
-        For each state, the eigenvalue of the largest real part over the sweep: its
-        frequency (or "real") and its two largest coordinates (normalised as Table 2).
-    worst_speed : ndarray, shape (nstates,)
-        Where that largest real part occurs [m/s].
-    dof : int
-        6 or 4.
-    slip : str
-        The slip angle.
-    vehicle : str
-        The vehicle's name.
-    relaxation_length : float
-        The tyres' relaxation length [m] (0: no state lags).
-    """
-
-    states: tuple
-    speeds: np.ndarray
-    max_real: np.ndarray
-    worst_mode: tuple
-    worst_speed: np.ndarray
-    dof: int
-    slip: str
-    vehicle: str
-    relaxation_length: float = 0.0
-
-    NOTE = ("a contact state is generally not an equilibrium, and its eigenvalues do not "
-            "settle the stability of the switching system: an explanation, not a proof")
-
-    @property
-    def peak(self) -> np.ndarray:
-        """Largest real part of each state over the sweep [1/s], shape (nstates,)."""
-        return self.max_real.max(axis=1)
-
-    @property
-    def unstable(self) -> np.ndarray:
-        """Whether each state has a growing eigenvalue somewhere in the sweep."""
-        return self.peak > 0
-
-    def unstable_speeds(self, i: int) -> list[list[float]]:
-        """The bands of the sweep where state ``i`` grows, as ``[lo, hi]`` grid speeds [m/s].
-
-        Parameters
-        ----------
-        i : int
-            Index into :attr:`states`.
-        """
-        g = self.max_real[i] > 0
-        bands, start = [], None
-        for k, u in enumerate(g):
-            if u and start is None:
-                start = k
-            if start is not None and (not u or k == g.size - 1):
-                end = k if u else k - 1
-                bands.append([float(self.speeds[start]), float(self.speeds[end])])
-                start = None
-        return bands
-
-    def index(self, state: ContactState) -> int:
-        """The row of a state.
-
-        Parameters
-        ----------
-        state : ContactState
-            One of :attr:`states`.
-        """
-        return self.states.index(state)
-
-    def __repr__(self) -> str:
-        v = self.speeds
-        return (f"ContactStateTable: {self.vehicle!r} {self.dof}-DOF, slip {self.slip}, "
-                f"{len(self.states)} states, V {v[0]:.4g}-{v[-1]:.4g} m/s ({v.size} pts), "
-                f"{int(self.unstable.sum())} with a growing mode")
-
-    def to_dict(self) -> dict:
-        """The CLI's JSON: ``vehicle``, ``dof``, ``slip``, ``speeds_m_s``, ``note`` and
-        ``states`` (each ``contact``, ``stops``, ``lagged``, ``max_real_1_s``,
-        ``at_speed_m_s``, ``mode``, ``unstable_speeds_m_s``: bands ``[lo, hi]`` of grid
-        speeds)."""
-        return {
-            "vehicle": self.vehicle, "dof": self.dof, "slip": self.slip,
-            "relaxation_length_m": self.relaxation_length,
-            "speeds_m_s": self.speeds.tolist(), "note": self.NOTE,
-            "states": [{**s.to_dict(), "max_real_1_s": float(self.peak[i]),
-                        "at_speed_m_s": float(self.worst_speed[i]),
-                        "mode": self.worst_mode[i],
-                        "unstable_speeds_m_s": self.unstable_speeds(i)}
-                       for i, s in enumerate(self.states)]}
-
-    def to_xarray(self):
-        """``max_real`` [1/s] over (``state``, ``speed``) as an ``xarray.Dataset``.
-
-        Examples
-        --------
-        >>> import guideride as gr
-        >>> t = contact_state_table(gr.airtrans(), speeds=[5.0, 10.0])
-        >>> t.to_xarray()["max_real"].shape
-        (64, 2)
-        """
-        import xarray as xr
-
-        return xr.Dataset(
-            {"max_real": (("state", "speed"), self.max_real, {"units": "1/s"})},
-            coords={"state": [s.label for s in self.states],
-                    "speed": ("speed", self.speeds, {"units": "m/s"})},
-            attrs={"dof": self.dof, "slip": self.slip, "note": self.NOTE})
-
-    def plot(self, ax=None, *, only_growing: bool = True):
-        """The largest real part of each state against speed
-        (:func:`guideride.plotting.plot_contact_states`).
-
-        Parameters
-        ----------
-        ax : matplotlib.axes.Axes, optional
-            Where to draw; a new pyplot figure by default.
-        only_growing : bool
-            Only the states that grow somewhere in the sweep.
-
-        Returns
-        -------
-        matplotlib.axes.Axes
-        """
-        from ...plotting import plot_contact_states
-
-        return plot_contact_states(self, ax, only_growing=only_growing)
-
-    def table(self, *, only_unstable: bool = False) -> str:
-        """The table as text: one line per state.
-
-        Parameters
-        ----------
-        only_unstable : bool
-            List only the states with a growing mode.
-        """
-        lines = [repr(self), f"note: {self.NOTE}",
-                 f"{'contact':<12} {'stops':<11} {'lagged':<11} {'max Re [1/s]':>12} "
-                 f"{'at [m/s]':>9}  mode / unstable speeds [m/s]"]
-        for i, s in enumerate(self.states):
-            if only_unstable and not self.unstable[i]:
-                continue
-            bands = self.unstable_speeds(i)
-            where = ("unstable " + ", ".join(f"{a:.4g}-{b:.4g}" for a, b in bands)
-                     if bands else "stable" if self.peak[i] < 0 else "neutral")
-            lines.append(f"{','.join(s.contact) or '-':<12} {','.join(s.stops) or '-':<11} "
-                         f"{','.join(s.lagged) or '-':<11} {self.peak[i]:12.4g} "
-                         f"{self.worst_speed[i]:9.4g}  {self.worst_mode[i]}; {where}")
-        return "\n".join(lines)
-
-
-def _describe(lam: complex, vec: np.ndarray, S: np.ndarray, names) -> str:
-    n = S.size
-    amp = np.abs(vec[:n]) * S
-    top = [names[j] for j in np.argsort(-amp)[:2] if amp[j] > 1e-3 * amp.max()]
-    kind = f"{abs(lam.imag) / (2 * np.pi):.3g} Hz" if abs(lam.imag) > 1e-9 * abs(lam) \
-        else "real"
-    return f"{kind} ({'/'.join(top)})"
-
-
 def contact_state_table(params: VehicleParameters, speeds=None, *, dof: int = 6,
                         slip: str = "report", states=None) -> ContactStateTable:
-    """The eigenvalues of each contact state (:func:`all_contact_states`) over a speed sweep.
+    """The eigenvalues of each contact state (:func:`all_contact_states`) over a speed sweep
+    (another layout's: :func:`.contact_tables.table_contact_state_table`, the mirror images
+    folded).
 
     Parameters
     ----------
@@ -450,30 +271,20 @@ def contact_state_table(params: VehicleParameters, speeds=None, *, dof: int = 6,
     if V.ndim != 1 or V.size == 0 or not np.all(np.isfinite(V)) or np.any(V <= 0):
         raise ParameterError("speeds", f"must be finite speeds > 0 m/s, got {V!r}")
     _check(params.replace(V=float(V[0])), dof, slip)
+    if configuration_of(params) != "airtrans":  # any other element table
+        return table_contact_state_table(params, V, dof=dof, slip=slip, states=states)
     states = tuple(all_contact_states(params) if states is None else states)
     sigma = _relaxation_length(params)
     models = []
     for v in V:
         pv = params.replace(V=float(v))
         models.append(NonlinearModel(pv, nonlinear_laws(pv), dof=dof, slip=slip))
-    parts = _parts(models)
+    parts = state_parts(models)
     S = _normalization(params, dof)
     names = STATE_NAMES_6 if dof == 6 else STATE_NAMES_4
-    g = np.empty((len(states), V.size))
-    worst_mode, worst_speed = [], np.empty(len(states))
-    for i, s in enumerate(states):
-        k = _slopes(models[0], s)
-        A = _matrices(parts, k, s, V, sigma)
-        lam = np.linalg.eigvals(A)
-        re = lam.real.copy()
-        scale = np.abs(lam).max(axis=1, keepdims=True)
-        re[np.abs(re) <= NEUTRAL_RTOL * scale] = 0.0
-        j = np.argmax(re, axis=1)
-        g[i] = re[np.arange(V.size), j]
-        kk = int(np.argmax(g[i]))
-        worst_speed[i] = V[kk]
-        lk, vk = np.linalg.eig(A[kk])  # the eigenvector of the worst one only
-        jj = int(np.argmin(np.abs(lk - lam[kk, j[kk]])))
-        worst_mode.append(_describe(complex(lk[jj]), vk[:, jj], S, names))
-    return ContactStateTable(states, V, g, tuple(worst_mode), worst_speed, dof, slip,
+    g, worst_mode, worst_speed = sweep_states(
+        (_matrices(parts, _slopes(models[0], s), s, V, sigma) for s in states), len(states),
+        V, S, names)
+    return ContactStateTable(states, V, g, worst_mode, worst_speed, dof, slip,
                              params.name, sigma)
+
