@@ -295,7 +295,6 @@ def _nonlinear_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file,
     if plot_file:
         figure_format(plot_file, name="--plot")
     p = resolve_vehicle(params_file, preset_name, speed, ell)
-    _airtrans_only(p, "--ramp" if ramp is not None else "--limit-cycles")
     dof = int(dof)
     if ramp is not None:
         if speeds is not None:

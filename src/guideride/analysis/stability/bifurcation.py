@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ...errors import ParameterError
+from ...vehicle.configurations import configuration_of
 from ...vehicle.parameters import VehicleParameters
 from .limit_cycles import Outcome, VehicleFlow, find_cycles
 
@@ -141,14 +142,16 @@ def bifurcation_diagram(params: VehicleParameters, speeds, *, model: str = "nonl
 
     Parameters
     ----------
-    params : VehicleParameters
-        The vehicle.
+    params : VehicleParameters or ConfigurationParameters or ModelVehicle
+        The vehicle: the AIRTRANS (its nonlinear model, :class:`VehicleFlow`) or any
+        other element table (:class:`~.table_flow.TableFlow`: the table's laws on the
+        compiled RK4).
     speeds : array_like
         [m/s], > 0, increasing.
     model : {"nonlinear", "linear"}
         The element laws.
     dof : {6, 4}
-        Degrees of freedom.
+        Degrees of freedom (the AIRTRANS; a table has its own).
     amplitude : float
         The largest initial amplitude [m or rad] (of the section coordinate, in the
         shape of the least-damped mode of the linear laws); the set is ``n_starts`` values spaced
@@ -180,16 +183,19 @@ def bifurcation_diagram(params: VehicleParameters, speeds, *, model: str = "nonl
         np.array([float(amplitude)])
     kw = dict(block=block, max_time=max_time, rtol=rtol, floor=1e-12, ceiling=1.0)
     found, up, down = [], [None] * V.size, [None] * V.size
-    flows = [VehicleFlow(params.replace(V=float(v)), model, dof) for v in V]
+    table = configuration_of(params) != "airtrans"
+    flows = [_flow(params.replace(V=float(v)), model, dof) for v in V]
     sec_name = None
     last = {"up": None, "down": None}
     for i, fl in enumerate(flows):
         # the starts' shape and the section from the linear laws (the mode at a finite
         # amplitude: a regularized friction law is a stiff viscous damper at rest)
-        shape, c = VehicleFlow(fl.params, "linear", dof).mode_shape()
+        shape, c = _flow(fl.params, "linear", dof).mode_shape()
         if sec_name is None:
             sec_name, sec = fl.names[c], c
         starts = np.stack([a * shape for a in amps], axis=1)
+        if table:  # about the equilibrium, each lag state at its static argument
+            starts = fl.starts(starts)
         labels = [f"amplitude {a:.3g}" for a in amps]
         if last["up"] is not None:
             starts = np.column_stack([starts, last["up"]])
@@ -207,9 +213,21 @@ def bifurcation_diagram(params: VehicleParameters, speeds, *, model: str = "nonl
             down[i] = find_cycles(flows[i], last["down"][:, None], section=sec,
                                   labels=["continued down"], **kw)[0]
         last["down"] = _carried(down[i])
+    if table:
+        dof = flows[0].n
     meta = {"vehicle": params.name, "model": model, "dof": dof, "section": sec_name,
             "amplitudes": amps.tolist()}
     return BifurcationDiagram(V, found, up, down, tuple(flows[0].names), meta)
+
+
+def _flow(params, model: str, dof: int):
+    """The flow of a vehicle at its speed: :class:`VehicleFlow` (the AIRTRANS) or
+    :class:`~.table_flow.TableFlow` (any other element table)."""
+    if configuration_of(params) == "airtrans":
+        return VehicleFlow(params, model, dof)
+    from .table_flow import TableFlow
+
+    return TableFlow(params, model, dof)
 
 
 def _carried(o: Outcome):

@@ -403,7 +403,7 @@ def monodromy(flow, x, T: float, *, rel: float = 1e-6, scale=None) -> np.ndarray
     """
     x = np.asarray(x, dtype=float)
     nx = x.size
-    n = nx // 2
+    n = flow.n  # the coordinates (a lagged table has its lag states beyond 2 n)
     if scale is None:
         big = max(float(np.max(np.abs(x))), 1e-12)
         sq = max(np.max(np.abs(x[:n])), 1e-3 * big)
@@ -468,7 +468,7 @@ def find_cycles(flow, starts, *, section: int = 0, labels=None, block: float = 5
     """
     X = np.array(starts, dtype=float)
     nx, N = X.shape
-    n = nx // 2
+    n = flow.n
     labels = list(labels) if labels is not None else [f"start {j}" for j in range(N)]
     a0 = np.max(np.abs(X[:n]), axis=0)
     done: list[Outcome | None] = [None] * N

@@ -69,6 +69,7 @@ from ...model.nonlinear import nonlinear_model
 from ...model.path import PathInput
 from ...model.table import ELEMENT_NAMES
 from ...units import to_si
+from ...vehicle.configurations import configuration_of
 from ...vehicle.parameters import VehicleParameters
 
 __all__ = ["RampResult", "speed_ramp", "RAMP_MODELS", "LAW_GROUPS"]
@@ -258,10 +259,14 @@ def _modes(model, oscillatory: bool = True):
     """Modes of the linearization: eigenvalues (K,), right vectors (nx, K) scaled to a
     largest displacement of 1, left vectors (K, nx); the oscillatory ones (one of each
     pair), or every one with ``Im >= 0`` (a mode that turns overdamped along a ramp)."""
-    A = model.linearize().A
+    return _modes_of(model.linearize().A, model.dof, oscillatory)
+
+
+def _modes_of(A, n: int, oscillatory: bool = True):
+    """:func:`_modes` of the state matrix ``A`` whose first ``n`` states are the
+    displacements."""
     lam, vec = np.linalg.eig(A)
     W = np.linalg.inv(vec)
-    n = model.dof
     keep = np.flatnonzero(lam.imag > 1e-9 if oscillatory else lam.imag >= 0)
     keep = keep[np.argsort(lam.imag[keep])]
     V = vec[:, keep]
@@ -277,6 +282,72 @@ def _match(prev_vec, vec) -> np.ndarray:
     den = np.outer(np.sum(np.abs(prev_vec) ** 2, 0), np.sum(np.abs(vec) ** 2, 0))
     row, col = linear_sum_assignment(-num / den)
     return col[np.argsort(row)]
+
+
+def _airtrans_run(params, model, dof, edges, x, r, sgn, lo):
+    """The AIRTRANS ramp: :func:`~guideride.analysis.timedomain.simulate` with a speed
+    profile, segment by segment. Returns ``t`` (R,), ``V`` (R,), the states (R, nx, K)
+    and the segments ``(v0, v1, dt)``."""
+    from ..timedomain.profiles import WallProfiles, ZeroProfile
+    from ..timedomain.run import simulate
+
+    K = x.shape[1]
+    zero = WallProfiles(ZeroProfile(), ZeroProfile(), name="smooth")
+    t_all, v_all, X_all, segs = [], [], [], []
+    t_off = 0.0
+    for a, b in zip(edges[:-1], edges[1:], strict=True):
+        mdl = _model(params, a, model, dof)
+        Ts = abs(b - a) / r
+        s_end = abs(b * b - a * a) / (2 * r)
+        s = np.linspace(0.0, s_end * 1.05, 401)
+        spd = np.sqrt(np.maximum(a * a + sgn * 2 * r * s, (0.5 * lo) ** 2))
+        path = PathInput(s=s, arg_offset=np.zeros((s.size, len(ELEMENT_NAMES))),
+                         force=np.zeros((s.size, 6)), speed=spd, name="ramp")
+        th = simulate([mdl] * K, zero, duration=Ts, x0=x[: 2 * dof], path=path,
+                      outputs=["states"])
+        segs.append((float(a), float(b), float(th.meta["dt"])))
+        first = 0 if not t_all else 1
+        t_all.append(th.t[first:] + t_off)
+        v_all.append(th.speed[first:])
+        X_all.append(th.states[first:])
+        x = th.states[-1]
+        t_off += float(th.t[-1])
+    Vt = np.concatenate(v_all)
+    if Vt.ndim > 1:
+        Vt = Vt[:, 0]
+    return np.concatenate(t_all), Vt, np.concatenate(X_all), segs
+
+
+def _table_run(plant, edges, x, r, sgn):
+    """A table layout's ramp: :meth:`~.table_flow.TablePlant.run` (the compiled RK4)
+    with the speed ``V(t) = a + sgn r t`` at every stage, segment by segment (each
+    with the step of its own speeds), each member (a column of ``x``) one run. Returns
+    as :func:`_airtrans_run`."""
+    from ..timedomain.steplimit import nice_step
+    from .table_flow import MAX_RECORDS
+
+    K = x.shape[1]
+    t_all, v_all, X_all, segs = [], [], [], []
+    t_off = 0.0
+    for a, b in zip(edges[:-1], edges[1:], strict=True):
+        dt = nice_step(plant.step((a, b)))
+        Ts = abs(b - a) / r
+        m = max(1, int(math.ceil(Ts / dt - 1e-9)))
+        h = Ts / m
+        tau = np.arange(m) * h
+        V_st = a + sgn * r * np.stack([tau, tau + 0.5 * h, tau + h], axis=1)
+        every = max(1, int(math.ceil(m / MAX_RECORDS)))
+        runs = [plant.run(x[:, k], np.full(m, h), V_st, every=every) for k in range(K)]
+        steps = np.r_[np.arange(0, m + 1, every), [m] if m % every else []]
+        tl = steps * h
+        first = 0 if not t_all else 1
+        segs.append((float(a), float(b), float(h)))
+        t_all.append(tl[first:] + t_off)
+        v_all.append((a + sgn * r * tl)[first:])
+        X_all.append(np.stack([R for R, _ in runs], axis=-1)[first:])
+        x = np.stack([xe for _, xe in runs], axis=1)
+        t_off += Ts
+    return np.concatenate(t_all), np.concatenate(v_all), np.concatenate(X_all), segs
 
 
 def speed_ramp(params: VehicleParameters, v_start, v_end, rate, *, model: str = "nonlinear",
@@ -327,9 +398,6 @@ def speed_ramp(params: VehicleParameters, v_start, v_end, rate, *, model: str = 
     ----------
     Eigenvalue critical speeds: :func:`guideride.analysis.stability.track`.
     """
-    from ..timedomain.profiles import WallProfiles, ZeroProfile
-    from ..timedomain.run import simulate
-
     if model not in RAMP_MODELS:
         raise ParameterError("model", f"must be one of {', '.join(RAMP_MODELS)}, got {model!r}")
     v0 = to_si("ramp", v_start, "speed")
@@ -353,17 +421,32 @@ def speed_ramp(params: VehicleParameters, v_start, v_end, rate, *, model: str = 
         raise ParameterError("amplitude", f"must be finite and > 0 m, got {amp:g}")
     sgn = 1.0 if v1 > v0 else -1.0
     lo, hi = min(v0, v1), max(v0, v1)
+    plant = None
+    if configuration_of(params) != "airtrans":
+        from .table_flow import TablePlant
+
+        plant = TablePlant(params.replace(V=v0), model, dof)
+        plant.check_speed_form()
+        dof = plant.n
+
+        def modes_at(V, oscillatory=True):
+            return _modes_of(plant.jacobian(V), plant.n, oscillatory)
+    else:
+        def modes_at(V, oscillatory=True):
+            return _modes(_model(params, V, model, dof), oscillatory)
 
     # the modes along the ramp, followed by their shapes
     Vg = np.linspace(v0, v1, int(grid))
-    lam0, vec0, W0 = _modes(_model(params, v0, model, dof))
+    lam0, vec0, W0 = modes_at(v0)
+    if lam0.size == 0:
+        raise ParameterError("ramp", f"the vehicle has no oscillatory mode at {v0:g} m/s")
     K = lam0.size
     lams = np.empty((Vg.size, K), complex)
     vecs = np.empty((Vg.size, vec0.shape[0], K), complex)
     Ws = np.empty((Vg.size, K, vec0.shape[0]), complex)
     lams[0], vecs[0], Ws[0] = lam0, vec0, W0
     for i in range(1, Vg.size):
-        lam, vec, W = _modes(_model(params, Vg[i], model, dof), oscillatory=False)
+        lam, vec, W = modes_at(Vg[i], oscillatory=False)
         o = _match(vecs[i - 1], vec)
         lam, vec, W = lam[o], vec[:, o], W[o]
         # keep the phase of each shape continuous (kappa is a phase-free real part, but
@@ -387,31 +470,10 @@ def speed_ramp(params: VehicleParameters, v_start, v_end, rate, *, model: str = 
     nseg = max(1, int(math.ceil(math.log2(hi / lo) - 1e-12)))
     edges = v0 * (v1 / v0) ** (np.arange(nseg + 1) / nseg)
     x = np.stack([amp * np.real(vec0[:, k]) for k in range(K)], axis=1)
-    zero = WallProfiles(ZeroProfile(), ZeroProfile(), name="smooth")
-    t_all, v_all, X_all, segs = [], [], [], []
-    t_off = 0.0
-    for a, b in zip(edges[:-1], edges[1:], strict=True):
-        mdl = _model(params, a, model, dof)
-        Ts = abs(b - a) / r
-        s_end = abs(b * b - a * a) / (2 * r)
-        s = np.linspace(0.0, s_end * 1.05, 401)
-        spd = np.sqrt(np.maximum(a * a + sgn * 2 * r * s, (0.5 * lo) ** 2))
-        path = PathInput(s=s, arg_offset=np.zeros((s.size, len(ELEMENT_NAMES))),
-                         force=np.zeros((s.size, 6)), speed=spd, name="ramp")
-        th = simulate([mdl] * K, zero, duration=Ts, x0=x[: 2 * dof], path=path,
-                      outputs=["states"])
-        segs.append((float(a), float(b), float(th.meta["dt"])))
-        first = 0 if not t_all else 1
-        t_all.append(th.t[first:] + t_off)
-        v_all.append(th.speed[first:])
-        X_all.append(th.states[first:])
-        x = th.states[-1]
-        t_off += float(th.t[-1])
-    t = np.concatenate(t_all)
-    Vt = np.concatenate(v_all)
-    if Vt.ndim > 1:
-        Vt = Vt[:, 0]
-    X = np.concatenate(X_all)  # (R, nx, K)
+    if plant is None:
+        t, Vt, X, segs = _airtrans_run(params, model, dof, edges, x, r, sgn, lo)
+    else:
+        t, Vt, X, segs = _table_run(plant, edges, x + plant.equilibrium(v0)[:, None], r, sgn)
     # each member's own mode, projected with the modes of the nearest grid speed
     gi = np.clip(np.rint((Vt - v0) / (v1 - v0) * (Vg.size - 1)).astype(int), 0, Vg.size - 1)
     y = np.einsum("rkx,rxk->rk", Ws[gi], X)

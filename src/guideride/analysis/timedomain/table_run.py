@@ -21,7 +21,7 @@ from ...errors import ModelError, ParameterError
 from ...model.equations import NonlinearModel
 from ...model.laws import GuidewheelLaw, gate_forces, table_nonlinear_laws
 
-__all__ = ["TableRun", "simulate_table"]
+__all__ = ["TableRun", "simulate_table", "guidewheel_elements"]
 
 #: The most steps one run may take.
 MAX_TABLE_STEPS = 2_000_000
@@ -278,6 +278,31 @@ def _step(lin, dt, rate_max: float, T: float) -> tuple[float, int]:
         raise ParameterError("duration", f"{steps} steps of {dt:.3g} s; at most "
                                          f"{MAX_TABLE_STEPS}: shorten the run")
     return dt, steps
+
+
+def guidewheel_elements(params, nm):
+    """The guidewheel elements of a layout's model and the function of the element
+    arguments ``S`` (..., E) that gives their contact forces [N] (compression positive).
+
+    Parameters
+    ----------
+    params : ConfigurationParameters or ModelVehicle
+        The vehicle.
+    nm : NonlinearModel
+        Its model (nonlinear or linear laws).
+
+    Examples
+    --------
+    >>> from guideride.vehicle.configurations import generic_bogie_centre
+    >>> p = generic_bogie_centre()
+    >>> wheels, forces = guidewheel_elements(p, NonlinearModel(p, "linear"))
+    >>> wheels.size, forces(np.zeros(27)).shape
+    (8, (8,))
+    """
+    groups = {}
+    for e, law in enumerate(nm.table.laws):
+        groups.setdefault(law, []).append(e)
+    return _wheels(params, nm, groups)
 
 
 def _wheels(params, nm, groups):
