@@ -86,8 +86,7 @@ def test_what_cannot_apply_is_refused_naming_the_configuration(capsys, vehicle):
             capsys, "spectrum", "--params", f, "--roughness", "airtrans-800ft", "--walls", "two")
 
 
-@pytest.mark.parametrize("option", [("--contact-states",), ("--ramp", "20:5"),
-                                    ("--limit-cycles", "--speeds", "5:20:3")])
+@pytest.mark.parametrize("option", [("--contact-states",)])
 def test_the_nonlinear_stability_options_are_refused_naming_option_and_configuration(
         capsys, vehicle, option):
     name, f = vehicle
@@ -334,8 +333,6 @@ def test_the_preset_help_names_every_preset(capsys, command):
 
 
 @pytest.mark.parametrize(("option", "argv"), [
-    ("--ramp", ["stability", "--ramp", "5:20"]),
-    ("--limit-cycles", ["stability", "--limit-cycles"]),
     ("--contact-states", ["stability", "--contact-states"]),
     ("--plot", ["modes", "--plot", "m.png"]),
     ("--animate", ["modes", "--animate", "m.gif"]),

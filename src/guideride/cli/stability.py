@@ -322,8 +322,8 @@ def _nonlinear_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file,
         if as_json:
             echo_json(res.to_dict())
             return None
-        click.echo(_header(p, dof, speed, f"--ramp {' '.join(str(ramp).split())} ({v0:.4g} "
-                           f"to {v1:.4g} m/s)", "--rate " + quantity_text(
+        click.echo(_header(p, res.meta["dof"], speed, f"--ramp {' '.join(str(ramp).split())} "
+                           f"({v0:.4g} to {v1:.4g} m/s)", "--rate " + quantity_text(
                                r, "m/s^2", "5 km/h/s" if rate is None else rate)))
         click.echo(repr(res))
         for c in res.critical_speeds:
@@ -354,7 +354,7 @@ def _nonlinear_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file,
     if as_json:
         echo_json(res.to_dict())
         return None
-    click.echo(_header(p, dof, speed, _given_range("--speeds", speeds, V, "m/s")))
+    click.echo(_header(p, res.meta["dof"], speed, _given_range("--speeds", speeds, V, "m/s")))
     click.echo(repr(res))
     for line in res.summary_lines():
         click.echo("  " + line)

@@ -8,7 +8,12 @@ The run is :func:`guideride.analysis.timedomain.simulate` with a speed profile (
 :class:`~guideride.model.path.PathInput`, the route machinery's varying speed: every
 ``c/V`` slip term uses the current speed), in segments of at most a factor 2 in speed,
 each with the fixed RK4 step that the step limit over its own speeds allows, the state
-carried from one segment to the next.
+carried from one segment to the next. A layout other than AIRTRANS (a bogie layout, a
+roll vehicle, a model file) runs its element table on the same compiled RK4
+(:class:`~.table_flow.TablePlant`: the slip terms scaled by ``V_ref / V(t)``, the lag
+rates ``V(t) / sigma`` at every stage), its modes those of the kernel's own Jacobian
+(with the tyres' lag states where they lag); the envelope, the growth rate and the
+tolerance below are the same.
 
 The envelope
 ------------
@@ -356,8 +361,9 @@ def speed_ramp(params: VehicleParameters, v_start, v_end, rate, *, model: str = 
 
     Parameters
     ----------
-    params : VehicleParameters
-        The vehicle (its ``V`` is not used).
+    params : VehicleParameters or ConfigurationParameters or ModelVehicle
+        The vehicle (its ``V`` is not used): the AIRTRANS, or any element table whose
+        speed dependence is its ``1/V`` slip terms.
     v_start, v_end : float or str
         Start and end speed [m/s] (``"3 m/s"``, ``"10 km/h"``), > 0, different.
     rate : float or str
@@ -365,7 +371,7 @@ def speed_ramp(params: VehicleParameters, v_start, v_end, rate, *, model: str = 
     model : {"nonlinear", "linear"}
         The element laws: the vehicle's (Part II), or every law at its slope.
     dof : {6, 4}
-        Degrees of freedom.
+        Degrees of freedom (the AIRTRANS; a table has its own, and refuses 4).
     amplitude : float or str
         The initial disturbance: each oscillatory mode of the start speed at this
         largest displacement [m] (or rad). Default 0.1 mm.
@@ -383,7 +389,8 @@ def speed_ramp(params: VehicleParameters, v_start, v_end, rate, *, model: str = 
     ------
     ParameterError
         A speed not > 0, equal speeds, a rate not > 0, a ramp longer than
-        ``MAX_RAMP_SECONDS``, a window longer than half the ramp, an unknown model.
+        ``MAX_RAMP_SECONDS``, a window longer than half the ramp, an unknown model, a
+        table whose gains or rows depend on the speed otherwise than as ``1/V``.
 
     Examples
     --------
