@@ -61,11 +61,11 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from ... import _deprecated
-from ...errors import ParameterError
+from ...errors import ModelError, ParameterError
 from ...vehicle.parameters import VehicleParameters
 
 __all__ = ["RayleighLaw", "RhsFlow", "VehicleFlow", "Cycle", "Outcome", "find_cycles",
-           "monodromy", "shoot", "rayleigh"]
+           "monodromy", "shoot", "continue_cycle", "rayleigh"]
 
 
 # ----------------------------------------------------------------------
@@ -520,14 +520,14 @@ def find_cycles(flow, starts, *, section: int = 0, labels=None, block: float = 5
     return done  # type: ignore[return-value]
 
 
-def _cycle(flow, x, T, floquet, section: int = 0) -> Cycle:
+def _cycle(flow, x, T, floquet, section: int = 0, iters: int = 4) -> Cycle:
     n = flow.n
     _, R = flow.run(x[:, None], T)
     Rj = R[:, :, 0]
     big = np.abs(Rj).max(axis=0)
     scale = np.maximum(big, 1e-3 * np.r_[np.full(n, big[:n].max()),
                                          np.full(big.size - n, big[n:].max())])
-    x, T, err = shoot(flow, x, T, section, scale)
+    x, T, err = shoot(flow, x, T, section, scale, iters=iters)
     _, R = flow.run(x[:, None], T)
     Rj = R[:, :, 0]
     amp = 0.5 * (Rj[:, :n].max(axis=0) - Rj[:, :n].min(axis=0))
@@ -536,6 +536,74 @@ def _cycle(flow, x, T, floquet, section: int = 0) -> Cycle:
     return Cycle(period=float(T), amplitude=amp, state=np.array(x, dtype=float),
                  multipliers=mult, extras={**flow.extras(x[:, None], T),
                                            "shooting_residual": float(err)})
+
+
+def continue_cycle(flows, x, T: float, *, section: int = 0, iters: int = 12,
+                   tol: float = 1e-8) -> list:
+    """Follow one periodic orbit along a sequence of flows (a parameter stepped) by
+    shooting, stable or not: natural continuation, each flow's orbit refined by
+    :func:`shoot` from the previous one's section state and period.
+
+    Brute force (:func:`find_cycles`) reaches only stable cycles; shooting converges to
+    any periodic orbit near its guess, so an unstable branch (the orbit that separates
+    an equilibrium from a stable cycle, say) is found from a guess near it and followed
+    from there. The continuation stops where shooting no longer converges (a fold of
+    the branch, a step too long, the orbit shrunk to the equilibrium): the rest of the
+    list is ``None``.
+
+    Parameters
+    ----------
+    flows : sequence of RhsFlow or VehicleFlow or TableFlow
+        The flows, in the order of the parameter.
+    x : array_like, shape (nx,)
+        A guess of the first orbit's state on the section ``q_c' = 0``.
+    T : float
+        A guess of its period [s].
+    section : int
+        The section coordinate ``c``.
+    iters : int
+        Most Newton steps at each flow.
+    tol : float
+        The shooting residual (relative) below which an orbit is accepted.
+
+    Returns
+    -------
+    list of Cycle or None
+        One per flow: the orbit with its amplitudes and Floquet multipliers (its
+        ``extras["shooting_residual"]``), or None.
+
+    Examples
+    --------
+    >>> fls = [RhsFlow(_rayleigh_rhs(RayleighLaw(-m)), 1, 0.01) for m in (0.1, 0.05)]
+    >>> cs = continue_cycle(fls, np.array([2.0, 0.0]), 2 * np.pi)
+    >>> [round(float(c.amplitude[0]), 2) for c in cs], [c.stable for c in cs]
+    ([2.0, 2.0], [False, False])
+    """
+    out: list = []
+    x = np.asarray(x, dtype=float)
+    T = float(T)
+    amp0 = None
+    for fl in flows:
+        if x is None:
+            out.append(None)
+            continue
+        try:
+            cyc = _cycle(fl, x, T, True, section, iters=iters)
+        except (FloatingPointError, np.linalg.LinAlgError, ModelError):
+            cyc = None
+        ok = (cyc is not None and np.all(np.isfinite(cyc.state))
+              and cyc.extras["shooting_residual"] < tol)
+        if ok:
+            a = float(np.max(cyc.amplitude))
+            amp0 = a if amp0 is None else amp0
+            ok = a > 1e-6 * amp0  # not the equilibrium (a trivial periodic orbit)
+        if not ok:
+            out.append(None)
+            x = None
+            continue
+        out.append(cyc)
+        x, T = cyc.state, cyc.period
+    return out
 
 
 def shoot(flow, x, T: float, section: int, scale, *, iters: int = 4, tol: float = 1e-10):
@@ -638,13 +706,17 @@ def rayleigh(mu: float, h: float = 0.01) -> RhsFlow:
     if not (np.isfinite(mu) and mu > 0):
         raise ParameterError("mu", f"must be finite and > 0, got {mu!r}")
     law = RayleighLaw(float(mu))
+    fl = RhsFlow(_rayleigh_rhs(law), 1, h, names=("x",))
+    fl.law = law
+    return fl
 
+
+def _rayleigh_rhs(law):
+    """``x'' + x = F(x')``: the right-hand side of a batch ``X`` (2, N)."""
     def rhs(X):
         return np.stack([X[1], -X[0] + law.force(X[1])])
 
-    fl = RhsFlow(rhs, 1, h, names=("x",))
-    fl.law = law
-    return fl
+    return rhs
 
 
 def __getattr__(name):  # the bifurcation diagram moved to .bifurcation, for one release

@@ -479,8 +479,11 @@ def speed_ramp(params: VehicleParameters, v_start, v_end, rate, *, model: str = 
     x = np.stack([amp * np.real(vec0[:, k]) for k in range(K)], axis=1)
     if plant is None:
         t, Vt, X, segs = _airtrans_run(params, model, dof, edges, x, r, sgn, lo)
-    else:
-        t, Vt, X, segs = _table_run(plant, edges, x + plant.equilibrium(v0)[:, None], r, sgn)
+    else:  # about the straight-guideway equilibrium (0 for a symmetric layout; at rest
+        # the 1/V terms multiply zero rates, so it does not change along the ramp)
+        x_eq = plant.equilibrium(v0)
+        t, Vt, X, segs = _table_run(plant, edges, x + x_eq[:, None], r, sgn)
+        X = X - x_eq[None, :, None]
     # each member's own mode, projected with the modes of the nearest grid speed
     gi = np.clip(np.rint((Vt - v0) / (v1 - v0) * (Vg.size - 1)).astype(int), 0, Vg.size - 1)
     y = np.einsum("rkx,rxk->rk", Ws[gi], X)

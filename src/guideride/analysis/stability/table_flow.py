@@ -118,7 +118,13 @@ class TablePlant:
 
     def drive(self, V):
         """``fac = V_ref / V`` (...,) and the lag rates ``V / sigma`` (..., nl) [1/s] (one
-        zero column without lags) at the speeds ``V`` (...,) [m/s]."""
+        zero column without lags).
+
+        Parameters
+        ----------
+        V : array_like, shape (...,)
+            Speeds [m/s], > 0.
+        """
         V = np.asarray(V, dtype=float)
         fac = self.V_ref / V
         if self.nl:
@@ -128,8 +134,16 @@ class TablePlant:
         return fac, np.ascontiguousarray(rate)
 
     def evaluate(self, X, V):
-        """Derivatives ``D`` (R, nx), element arguments ``S`` (R, E) and forces (R, E) at
-        the states ``X`` (R, nx) and speeds ``V`` (R,) [m/s] (every input 0)."""
+        """Derivatives ``D`` (R, nx), element arguments ``S`` (R, E) and forces (R, E)
+        (every input 0), from the compiled right-hand side.
+
+        Parameters
+        ----------
+        X : array_like, shape (R, nx)
+            States [m, rad, m/s, rad/s; the lags m or rad].
+        V : float or array_like, shape (R,)
+            Speeds [m/s].
+        """
         X = np.atleast_2d(np.asarray(X, dtype=float))
         V = np.broadcast_to(np.asarray(V, dtype=float), (X.shape[0],))
         fac, rate = self.drive(V)
@@ -138,9 +152,14 @@ class TablePlant:
                             *self.pack.args)
 
     def equilibrium(self, V: float) -> np.ndarray:
-        """The straight-guideway equilibrium state (nx,) at ``V`` [m/s]: 0 where the
-        right-hand side vanishes there (a symmetric layout), else found by Newton on
-        the coordinates (the rates and lags at rest).
+        """The straight-guideway equilibrium state (nx,): 0 where the right-hand side
+        vanishes there (a symmetric layout), else found by Newton on the coordinates
+        (the rates 0, each lag at its static argument).
+
+        Parameters
+        ----------
+        V : float
+            Speed [m/s].
 
         Raises
         ------
@@ -176,8 +195,17 @@ class TablePlant:
         return D[2 * self.n:] / rate[0]
 
     def jacobian(self, V: float, x=None, rel: float = 1e-7) -> np.ndarray:
-        """The Jacobian (nx, nx) of the compiled right-hand side at ``x`` (default the
-        equilibrium) and speed ``V`` [m/s], by central differences (one batch).
+        """The Jacobian (nx, nx) of the compiled right-hand side, by central
+        differences (one batch).
+
+        Parameters
+        ----------
+        V : float
+            Speed [m/s].
+        x : array_like, shape (nx,), optional
+            The state; default the equilibrium.
+        rel : float
+            Each perturbation relative to ``max(1, |x_j|)``.
 
         Examples
         --------
@@ -197,10 +225,15 @@ class TablePlant:
         return ((D[: self.nx] - D[self.nx:]) / (2.0 * h[:, None])).T
 
     def step(self, speeds) -> float:
-        """An RK4 step [s] for the speeds ``speeds`` [m/s] (the slip terms' ``c/V`` at the
-        lowest, the lags' ``V/sigma`` at the highest): at most 1 ms, 0.5 / the
-        largest eigenvalue modulus, 0.2 / the largest lag rate (as
-        :func:`~guideride.analysis.timedomain.simulate_table`)."""
+        """An RK4 step [s]: at most 1 ms, 0.5 / the largest eigenvalue modulus, 0.2 /
+        the largest lag rate (as :func:`~guideride.analysis.timedomain.simulate_table`).
+
+        Parameters
+        ----------
+        speeds : sequence of float
+            The speeds of the run [m/s] (the slip terms' ``c/V`` at the lowest, the
+            lags' ``V/sigma`` at the highest are checked).
+        """
         lam = max(float(np.max(np.abs(np.linalg.eigvals(self.jacobian(v)))))
                   for v in (min(speeds), max(speeds)))
         h = min(1e-3, 0.5 / lam) if lam > 0 else 1e-3
@@ -209,9 +242,20 @@ class TablePlant:
         return h
 
     def run(self, x0, h, V_st, *, every: int = 1):
-        """RK4 over the steps ``h`` (K,) [s] from ``x0`` (nx,), the speed at each step's
-        start, middle and end ``V_st`` (K, 3) [m/s]. Returns the states after every
-        ``every``-th step and the initial one (R, nx), and the last state (nx,).
+        """Classical RK4 on the compiled kernel; returns the states after every
+        ``every``-th step, the initial and the last one (R, nx), and the last state
+        (nx,).
+
+        Parameters
+        ----------
+        x0 : array_like, shape (nx,)
+            The initial state.
+        h : ndarray, shape (K,)
+            The steps [s].
+        V_st : ndarray, shape (K, 3)
+            The speed at each step's start, middle and end [m/s].
+        every : int
+            Record every ``every``-th step.
 
         Raises
         ------
@@ -233,8 +277,16 @@ class TablePlant:
         return X, x_end
 
     def outputs(self, X, V) -> dict:
-        """The passenger's lateral acceleration (R,) [m/s^2] and each guidewheel's
-        contact force (R, W) [N] at the states ``X`` (R, nx) and speeds ``V``."""
+        """The passenger's lateral acceleration ``y`` (R,) [m/s^2], each guidewheel's
+        contact force ``guidewheel_force`` (R, W) [N] and ``wheel_names``.
+
+        Parameters
+        ----------
+        X : array_like, shape (R, nx)
+            States.
+        V : float or array_like, shape (R,)
+            Speeds [m/s].
+        """
         from ..timedomain.table_run import guidewheel_elements
 
         D, S, _ = self.evaluate(X, V)
@@ -281,7 +333,17 @@ class TableFlow:
             np.linalg.eigvals(pl.jacobian(self.V, self.x_eq)))))))
 
     def run(self, X0, T: float, *, step: float | None = None):
-        """Integrate ``X0`` (nx, N) for ``T`` [s]: record times (R,), states (R, nx, N)."""
+        """Integrate for ``T``: record times (R,) [s], states (R, nx, N).
+
+        Parameters
+        ----------
+        X0 : array_like, shape (nx, N)
+            The initial states (each column one compiled run).
+        T : float
+            Duration [s].
+        step : float, optional
+            The largest step [s]; default :attr:`h`.
+        """
         X0 = np.asarray(X0, dtype=float)
         h0 = self.h if step is None else step
         m = max(1, int(math.ceil(T / h0 - 1e-9)))
@@ -293,9 +355,16 @@ class TableFlow:
         return np.arange(m + 1) * (T / m), out
 
     def extras(self, X0, T: float) -> dict:
-        """Half peak-to-peak over ``T`` [s] from ``X0`` (nx, 1): ``passenger_m_s2`` and
-        ``guidewheel_force_n`` (one per guidewheel), with ``guidewheel_force_min_n``
-        and ``guidewheel_names``."""
+        """Half peak-to-peak over one run: ``passenger_m_s2`` and ``guidewheel_force_n``
+        (one per guidewheel), with ``guidewheel_force_min_n`` and ``guidewheel_names``.
+
+        Parameters
+        ----------
+        X0 : array_like, shape (nx, 1)
+            The start (a cycle's section state).
+        T : float
+            Duration [s] (its period).
+        """
         _, R = self.run(X0, T)
         o = self.plant.outputs(R[:, :, 0], self.V)
         y, gw = o["y"], o["guidewheel_force"]
@@ -305,9 +374,14 @@ class TableFlow:
                 "guidewheel_names": list(o["wheel_names"])}
 
     def starts(self, D):
-        """States (nx, N) about the equilibrium from displacements and rates ``D``
-        (2 n, N) (a :meth:`mode_shape` of the linear laws, which have no lags): each lag
-        state at its static argument."""
+        """States (nx, N) about the equilibrium, each lag state at its static argument.
+
+        Parameters
+        ----------
+        D : array_like, shape (2 n, N)
+            Displacements and rates (a :meth:`mode_shape` of the linear laws, which
+            have no lags).
+        """
         D = np.asarray(D, dtype=float)
         X = np.repeat(self.x_eq[:, None], D.shape[1], axis=1)
         X[: 2 * self.n] += D[: 2 * self.n]
