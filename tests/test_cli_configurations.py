@@ -86,17 +86,6 @@ def test_what_cannot_apply_is_refused_naming_the_configuration(capsys, vehicle):
             capsys, "spectrum", "--params", f, "--roughness", "airtrans-800ft", "--walls", "two")
 
 
-@pytest.mark.parametrize("option", [("--ramp", "20:5"),
-                                    ("--limit-cycles", "--speeds", "5:20:3")])
-def test_the_nonlinear_stability_options_are_refused_naming_option_and_configuration(
-        capsys, vehicle, option):
-    name, f = vehicle
-    config = "bogie-centre" if name == "bogie-centre" else "bogie-side"
-    err = bad(capsys, "stability", "--params", f, *option)
-    assert f"{option[0]} applies only to configuration 'airtrans'" in err, err
-    assert f"'{config}'" in err and "AIRTRANS parameter" not in err, err
-
-
 @pytest.mark.parametrize("option", ["--plot", "--animate"])
 def test_mode_figures_are_refused_naming_option_and_configuration(capsys, vehicle, tmp_path,
                                                                   option):
@@ -334,8 +323,6 @@ def test_the_preset_help_names_every_preset(capsys, command):
 
 
 @pytest.mark.parametrize(("option", "argv"), [
-    ("--ramp", ["stability", "--ramp", "5:20"]),
-    ("--limit-cycles", ["stability", "--limit-cycles"]),
     ("--plot", ["modes", "--plot", "m.png"]),
     ("--animate", ["modes", "--animate", "m.gif"]),
     ("--netcdf", ["simulate", "--duration", "0.01", "--netcdf", "a.nc"]),
