@@ -97,17 +97,6 @@ def test_the_nonlinear_stability_options_are_refused_naming_option_and_configura
     assert f"'{config}'" in err and "AIRTRANS parameter" not in err, err
 
 
-@pytest.mark.parametrize("option", ["--plot", "--animate"])
-def test_mode_figures_are_refused_naming_option_and_configuration(capsys, vehicle, tmp_path,
-                                                                  option):
-    name, f = vehicle
-    config = "bogie-centre" if name == "bogie-centre" else "bogie-side"
-    out = tmp_path / ("modes.png" if option == "--plot" else "modes.gif")
-    err = bad(capsys, "modes", "--params", f, option, str(out))
-    assert f"{option} applies only to configuration 'airtrans'" in err, err
-    assert f"'{config}'" in err and not out.exists(), err
-
-
 def test_a_toppling_vehicle_is_refused(capsys, tmp_path):
     f = tmp_path / "top.toml"
     f.write_text('preset = "generic-bogie-side"\n[vehicle]\nk_phi = "5e4 N*m/rad"\n')
@@ -337,8 +326,6 @@ def test_the_preset_help_names_every_preset(capsys, command):
     ("--ramp", ["stability", "--ramp", "5:20"]),
     ("--limit-cycles", ["stability", "--limit-cycles"]),
     ("--contact-states", ["stability", "--contact-states"]),
-    ("--plot", ["modes", "--plot", "m.png"]),
-    ("--animate", ["modes", "--animate", "m.gif"]),
     ("--netcdf", ["simulate", "--duration", "0.01", "--netcdf", "a.nc"]),
     ("--plot", ["simulate", "--duration", "0.01", "--plot", "a.png"]),
     ("--seeds", ["route", "ROUTE", "--seeds", "2"]),

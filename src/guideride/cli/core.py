@@ -10,7 +10,6 @@ from ..model.nondim import nondimensional
 from ..vehicle.parameters import dumps_toml
 from . import cli
 from ._common import (
-    BadInput,
     atomic_write,
     check_outputs,
     echo_json,
@@ -49,7 +48,8 @@ def params_cmd(params_file, preset_name, speed, ell, out_file):
 @click.option("--plot", "plot_file", default=None, type=click.Path(dir_okay=False),
               callback=output_path,
               help="Draw each undamped mode in plan view (bodies and guidewheels on the "
-                   "guideway) to FILE.png/.pdf/.svg.")
+                   "guideway, any layout; a roll coordinate in each panel's title) to "
+                   "FILE.png/.pdf/.svg.")
 @click.option("--animate", "animate_file", default=None, type=click.Path(dir_okay=False),
               callback=output_path,
               help="Animate the modes in plan view to FILE.gif (Pillow) or FILE.mp4 "
@@ -63,13 +63,13 @@ def modes_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file, plot
     ratio |Re lambda|/|lambda| of each complex pair of eigenvalues of A, real
     eigenvalues as rates (Table 7). --json prints {"dof", "undamped", "damped",
     "speed_m_s", "vehicle"}. --plot FILE draws each undamped mode in plan view (the
-    body, guidebars, guidewheels and wheel assemblies displaced by its shape, on the
-    guideway; displacements exaggerated, lateral sizes schematic); --animate FILE.gif
-    or FILE.mp4 animates them.
+    bodies, guidewheels and tyres displaced by its shape, on the sidewalls or the
+    centre beam, for any layout; displacements exaggerated, lateral sizes schematic;
+    a roll coordinate, which cannot be seen from above, is given in each panel's
+    title, positive left side down); --animate FILE.gif or FILE.mp4 animates them.
     """
     _check_mode_figures(plot_file, animate_file)
     p = resolve_vehicle(params_file, preset_name, speed, ell)
-    _mode_figures_airtrans_only(p, plot_file, animate_file)
     lin = linearize(p, int(dof))
     m = compute_modes(lin)
     _mode_figures(lin, plot_file, animate_file)
@@ -99,18 +99,6 @@ def modes_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file, plot
         click.echo(f"# {p.name}, V = {quantity_text(p.V, 'm/s', speed)} (the modes do not "
                    "depend on ell)")
         click.echo(m.table())
-
-
-def _mode_figures_airtrans_only(p, plot_file, animate_file) -> None:
-    """Refuse --plot / --animate for a layout whose plan view is not drawn yet, in one
-    line naming the option and the configuration (before any file is written)."""
-    from ..vehicle.configurations import configuration_of
-
-    name = configuration_of(p)
-    for opt, given in (("--plot", plot_file), ("--animate", animate_file)):
-        if given and name != "airtrans":
-            raise BadInput(f"{opt} applies only to configuration 'airtrans' so far, not "
-                           f"to {name!r}")
 
 
 def _check_mode_figures(plot_file, animate_file) -> None:

@@ -46,6 +46,10 @@ def _plan_style(name: str, ghost: bool) -> dict:
                 else dict(color="0.75", lw=0.8, ls="--"))
     if name == "body":
         return dict(color="C0", lw=1.5)
+    if name.startswith("frame"):  # a bogie frame (a table layout's other bodies)
+        return dict(color="C4", lw=1.2)
+    if name.startswith("arm"):  # a guidewheel's arm (a table layout)
+        return dict(color="C1", lw=1.0)
     if name.startswith("guidebar"):
         return dict(color="C1", lw=2.0)
     if name == "guidewheels":
@@ -55,8 +59,8 @@ def _plan_style(name: str, ghost: bool) -> dict:
     return dict(color="k", lw=3.0, solid_capstyle="butt")  # a tyre
 
 
-def plot_plan_modes(panels, *, walls: float, xlim: float, ylim: float, suptitle: str = "",
-                    fig=None):
+def plot_plan_modes(panels, *, walls: float | None, xlim: float, ylim: float,
+                    suptitle: str = "", beam: float | None = None, fig=None):
     """Vehicles in plan view on the guideway, one panel each: the undisplaced vehicle
     (grey, dashed) and the displaced one (:mod:`guideride.analysis.mode_plan`).
 
@@ -65,13 +69,15 @@ def plot_plan_modes(panels, *, walls: float, xlim: float, ylim: float, suptitle:
     panels : sequence of (str, dict, dict)
         Each panel's title, the undisplaced lines and the displaced lines, each a dict
         name -> ``(x, y)`` [m] (``body``, ``guidebar_*``, ``guidewheels``, ``link_*``,
-        ``tyre_*``).
-    walls : float
-        The walls' distance from the centre line [m].
+        ``tyre_*``; a table layout's ``frame_*`` and ``arm_*``).
+    walls : float or None
+        The walls' distance from the centre line [m]; None: no sidewalls.
     xlim, ylim : float
         Half the extent drawn along and across the guideway [m].
     suptitle : str
         The figure's title.
+    beam : float, optional
+        Half the width of a centre guide beam to draw on the centre line [m].
     fig : matplotlib.figure.Figure, optional
         Draw there; a new figure (not registered with pyplot) by default.
 
@@ -80,6 +86,16 @@ def plot_plan_modes(panels, *, walls: float, xlim: float, ylim: float, suptitle:
     fig : matplotlib.figure.Figure
     artists : list of dict
         Per panel, name -> the line of the displaced vehicle (for an animation).
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> still = {"body": (np.array([-1.0, 1.0]), np.array([0.0, 0.0]))}
+    >>> moved = {"body": (np.array([-1.0, 1.0]), np.array([0.1, 0.1]))}
+    >>> fig, artists = plot_plan_modes([("a mode", still, moved)], walls=None, beam=0.1,
+    ...                                xlim=2.0, ylim=1.0)
+    >>> len(fig.axes), list(artists[0])
+    (1, ['body'])
     """
     from matplotlib.figure import Figure
 
@@ -91,8 +107,12 @@ def plot_plan_modes(panels, *, walls: float, xlim: float, ylim: float, suptitle:
     artists = []
     for k, (title, still, moved) in enumerate(panels):
         ax = fig.add_subplot(rows, cols, k + 1)
-        for y in (walls, -walls):
-            ax.plot([-xlim, xlim], [y, y], color="0.3", lw=2.5)  # the guideway walls
+        if walls is not None:
+            for y in (walls, -walls):
+                ax.plot([-xlim, xlim], [y, y], color="0.3", lw=2.5)  # the guideway walls
+        if beam is not None:  # the centre guide beam
+            ax.fill_between([-xlim, xlim], [-beam, -beam], [beam, beam], color="0.75",
+                            lw=0, zorder=0)
         for name, (x, y) in still.items():
             ax.plot(x, y, **_plan_style(name, True))
         artists.append({name: ax.plot(x, y, **_plan_style(name, False))[0]
@@ -170,7 +190,8 @@ def animate_plan_modes(panels, path, *, frames: int = 24, fps: int = 12, dpi: in
     dpi : int
         Resolution [dots per inch].
     **layout
-        ``walls``, ``xlim``, ``ylim``, ``suptitle`` of :func:`plot_plan_modes`.
+        ``walls``, ``xlim``, ``ylim``, ``suptitle`` and ``beam`` of
+        :func:`plot_plan_modes`.
 
     Returns
     -------
