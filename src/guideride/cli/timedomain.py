@@ -110,10 +110,9 @@ def _simulate_table(p, config, prof, walls, model_kind, dof, method, T, dt, save
     from .._io import write_csv
     from ..analysis.timedomain.table_run import simulate_table
 
-    for what, given in (("--dof 4", dof == 4), ("--method adaptive", method != "rk4"),
-                        ("--netcdf", netcdf_file), ("--plot", plot_file)):
+    for what, given in (("--dof 4", dof == 4), ("--method adaptive", method != "rk4")):
         if given:
-            raise BadInput(f"{what} applies only to configuration 'airtrans' so far, not to "
+            raise BadInput(f"{what} applies only to configuration 'airtrans', not to "
                            f"{config.name!r}")
     every = 1
     if save_dt is not None:
@@ -142,9 +141,13 @@ def _simulate_table(p, config, prof, walls, model_kind, dof, method, T, dt, save
                 *(f"F_{w}_N" for w in run.wheel_names)]
         write_csv(csv_file, cols, np.column_stack([run.t, run.y, run.states, run.inputs,
                                                    run.guidewheel_force]).tolist())
+    if netcdf_file:
+        run.to_netcdf(netcdf_file)
+    if plot_file:
+        run.save_plot(plot_file, title=f"{p.name}: {model_kind} laws, {prof.name}")
     if as_json:
         echo_json(summary)
-    elif not csv_file:
+    elif not (csv_file or netcdf_file):
         click.echo(f"simulate: {model_kind}, configuration {config.name}, {p.name}, "
                    f"{prof.name}; walls: {walls}; V = "
                    f"{quantity_text(p.V, 'm/s', given_option('speed'))}, ell = "
@@ -200,9 +203,11 @@ _BEAMED = ", ".join(n for n, c in CONFIGURATIONS.items() if c.beam)
 @click.option("--method", type=click.Choice(["rk4", "adaptive"]), default="rk4",
               show_default=True, help="Compiled fixed-step RK4 or solve_ivp with events.")
 @click.option("--netcdf", "netcdf_file", type=click.Path(dir_okay=False), default=None,
-              help="Write NetCDF (streamed).")
+              help="Write NetCDF (streamed for the AIRTRANS; a table layout's run: one "
+                   "variable per state, input and guidewheel, with units).")
 @click.option("--plot", "plot_file", type=click.Path(dir_okay=False), default=None,
-              help="Write a PNG of y(t).")
+              help="Write a figure of y(t) (a table layout's: y at the seat and the "
+                   "guidewheel forces).")
 def simulate_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file, model_kind,
                  input_kind, amplitude, wavelength, walls, roughness, roughness_speed, band,
                  coherence, seed,

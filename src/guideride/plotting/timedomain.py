@@ -1,4 +1,5 @@
-"""The time-domain figures: a run's history, and a whole route against distance."""
+"""The time-domain figures: a run's history, and a whole route against distance; a
+table layout's run (a bogie layout's, a model file vehicle's) as one figure."""
 
 from __future__ import annotations
 
@@ -6,7 +7,7 @@ import numpy as np
 
 from .core import axes_or_new, save_figure
 
-__all__ = ["plot_time_history", "plot_route"]
+__all__ = ["plot_time_history", "plot_route", "save_table_run_figure"]
 
 def plot_time_history(th, columns, ax=None, *, states=(), label=None):
     """``y`` (and some states) against time (:meth:`TimeHistory.plot`).
@@ -124,3 +125,54 @@ def _mark_route(ax, route) -> None:
                               label=f"limit {lim:g} {unit}" if sgn > 0 else None)
             ax[k].legend(loc="upper right", fontsize=8)
     ax[0].legend(loc="upper right", fontsize=8)
+
+
+def save_table_run_figure(run, path, *, title: str | None = None):
+    """A table layout's run as one figure, written atomically: the lateral acceleration
+    at the seat [m/s^2] and each guidewheel's contact force [kN] against time, on two
+    panels sharing the time axis (:func:`guideride.plotting.plot_table_run` on each).
+
+    Parameters
+    ----------
+    run : TableRun
+        From :func:`guideride.analysis.timedomain.table_run.simulate_table`.
+    path : str or os.PathLike
+        The file (``.png``, ``.pdf``, ``.svg``, ...; the format from the suffix).
+    title : str, optional
+        The figure's title (default: the configuration and the laws).
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+
+    Examples
+    --------
+    >>> import tempfile, pathlib
+    >>> from guideride.analysis.timedomain import profiles as pr
+    >>> from guideride.analysis.timedomain.table_run import simulate_table
+    >>> from guideride.vehicle.configurations import generic_bogie_centre
+    >>> run = simulate_table(generic_bogie_centre(), pr.step(0.002, walls="left"),
+    ...                      duration=0.05)
+    >>> with tempfile.TemporaryDirectory() as d:
+    ...     save_table_run_figure(run, pathlib.Path(d, "run.png")).read_bytes()[:4]
+    b'\x89PNG'
+    """
+    from matplotlib.figure import Figure
+
+    from .core import figure_format
+    from .layouts import plot_table_run
+
+    figure_format(path, name="path")
+    fig = Figure(figsize=(7.5, 6.0), layout="constrained")
+    top, bottom = fig.subplots(2, 1, sharex=True)
+    plot_table_run(run, top, what="y")
+    plot_table_run(run, bottom, what="guidewheel_force")
+    top.set_xlabel("")
+    bottom.set_title("")
+    ell = run.meta.get("ell_m")
+    if ell is not None:
+        top.set_ylabel(f"y at the seat, ell = {ell:.3g} m [m/s^2]")
+    fig.suptitle(title or f"{run.meta.get('vehicle', run.configuration)}: "
+                          f"{run.meta.get('input', '')}", fontsize="medium")
+    return save_figure(fig, path, dpi=120)

@@ -13,7 +13,7 @@ the input at station ``x_i`` reads the profile at ``s = V t - (x_1 - x_i)``.
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import numpy as np
 
@@ -51,6 +51,12 @@ class TableRun:
         The step [s].
     laws : str
         ``"nonlinear"`` or ``"linear"``.
+    state_units : tuple of str
+        The unit of each state (``m``, ``rad``, ``m/s``, ``rad/s``, from the coordinates'
+        kinds); empty where unknown.
+    meta : dict
+        The run's labels: ``vehicle``, ``V_m_s`` [m/s], ``ell_m`` [m], ``input``
+        (the profile's name).
     """
 
     t: np.ndarray
@@ -64,6 +70,8 @@ class TableRun:
     configuration: str
     dt: float
     laws: str
+    state_units: tuple = ()
+    meta: dict = field(default_factory=dict)
 
     def __repr__(self) -> str:
         return (f"TableRun: {self.configuration}, {self.laws} laws, {self.t.size} samples, "
@@ -121,17 +129,97 @@ class TableRun:
         return plot_table_run(self, ax, what=what, states=states, label=label)
 
     def to_xarray(self):
-        """The history as an ``xarray.Dataset`` (time, state, input, wheel)."""
+        """The history as an ``xarray.Dataset`` on the dimension ``time`` [s], one variable
+        per column as the AIRTRANS run's (:meth:`guideride.analysis.timedomain.history.
+        TimeHistory.to_xarray`), each with a ``units`` attribute: ``y`` [m/s^2], every
+        state by its name (``y_c`` [m], ``psi_c`` [rad], ``y_c_dot`` [m/s], ...), every
+        guidance input by its name (``u1l`` ... [m]), each guidewheel's contact force
+        ``F_<wheel>`` [N] and flag ``contact_<wheel>``; the configuration, the laws, the
+        step and :attr:`meta` as attributes, ``state_names`` (the states in order) and
+        ``state_variables`` (their variables: a name taken already, such as a model
+        file's coordinate ``y``, gets the prefix ``state_`` or ``input_``).
+
+        Examples
+        --------
+        >>> from guideride.analysis.timedomain import profiles as pr
+        >>> from guideride.vehicle.configurations import generic_bogie_centre
+        >>> run = simulate_table(generic_bogie_centre(), pr.step(0.002, walls="left"),
+        ...                      duration=0.05)
+        >>> ds = run.to_xarray()
+        >>> ds["psi_c"].attrs["units"], ds["y_1_dot"].attrs["units"], ds["F_k_g_1l"].attrs
+        ('rad', 'm/s', {'units': 'N', 'long_name': 'guidewheel k_g_1l contact force'})
+        """
         import xarray as xr
 
-        return xr.Dataset(
-            {"y": (("time",), self.y, {"units": "m/s^2"}),
-             "states": (("time", "state"), self.states),
-             "inputs": (("time", "input"), self.inputs, {"units": "m"}),
-             "guidewheel_force": (("time", "wheel"), self.guidewheel_force, {"units": "N"})},
-            coords={"time": self.t, "state": list(self.state_names),
-                    "input": list(self.input_names), "wheel": list(self.wheel_names)},
-            attrs={"configuration": self.configuration, "laws": self.laws, "dt_s": self.dt})
+        units = self.state_units or ("",) * len(self.state_names)
+        ds = xr.Dataset(coords={"time": ("time", self.t, {"units": "s"})})
+        ds["y"] = ("time", self.y, {
+            "units": "m/s^2", "long_name": "lateral acceleration (specific force) at the "
+            f"seat, ell = {self.meta.get('ell_m', float('nan')):.6g} m"})
+        used = {"time", "y"} | {f"{k}_{w}" for k in ("F", "contact") for w in self.wheel_names}
+
+        def own(name, kind):  # a model file may name a coordinate "y" or "time"
+            var = name if name not in used else f"{kind}_{name}"
+            used.add(var)
+            return var
+
+        states = []
+        for j, (name, unit) in enumerate(zip(self.state_names, units, strict=True)):
+            states.append(own(name, "state"))
+            ds[states[-1]] = ("time", self.states[:, j], {
+                **({"units": unit} if unit else {}), "long_name": f"state {name}"})
+        for j, name in enumerate(self.input_names):
+            ds[own(name, "input")] = ("time", self.inputs[:, j], {
+                "units": "m", "long_name": f"guidance input {name} (wall or beam), "
+                                           "positive left"})
+        for j, w in enumerate(self.wheel_names):
+            ds[f"F_{w}"] = ("time", self.guidewheel_force[:, j], {
+                "units": "N", "long_name": f"guidewheel {w} contact force"})
+        for j, w in enumerate(self.wheel_names):
+            ds[f"contact_{w}"] = ("time", (self.guidewheel_force[:, j] > 0).astype(np.int8),
+                                  {"units": "1", "flag_values": "0 1"})
+        ds.attrs.update({"configuration": self.configuration, "laws": self.laws,
+                         "dt_s": self.dt, "state_names": " ".join(self.state_names),
+                         "state_variables": " ".join(states),
+                         **{k: v for k, v in self.meta.items() if v is not None}})
+        return ds
+
+    def to_netcdf(self, path):
+        """Write :meth:`to_xarray` as NetCDF, atomically (:func:`guideride._io.write_netcdf`).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The file.
+
+        Returns
+        -------
+        pathlib.Path
+            The file written.
+        """
+        from ..._io import write_netcdf
+
+        return write_netcdf(self.to_xarray(), path)
+
+    def save_plot(self, path, *, title: str | None = None):
+        """Write the run's figure (:func:`guideride.plotting.timedomain.save_table_run_figure`: the
+        seat's acceleration and the guidewheels' forces against time), atomically.
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            ``.png``, ``.pdf``, ``.svg``, ...
+        title : str, optional
+            The figure's title.
+
+        Returns
+        -------
+        pathlib.Path
+            The file written.
+        """
+        from ...plotting.timedomain import save_table_run_figure
+
+        return save_table_run_figure(self, path, title=title)
 
 
 def _inputs_at(profiles, table, V: float, t) -> np.ndarray:
@@ -245,12 +333,18 @@ def simulate_table(params, profiles, *, duration: float, dt: float | None = None
     Y = X[:, :n] @ pz + X[:, n:2 * n] @ pv + D[:, n:2 * n] @ (pa + ell_row)
     wheels, wheel_forces = _wheels(params, nm, groups)
     W = wheel_forces(S)
+    from ...model.model_file import COORDINATE_KINDS
+
+    unit = tuple(COORDINATE_KINDS.get(k, "") for k in t_.kinds)
+    meta = {"vehicle": getattr(params, "name", None), "V_m_s": float(V),
+            "ell_m": float(params.ell), "input": getattr(profiles, "name", None)}
     return TableRun(t=ts, y=Y, states=np.ascontiguousarray(X[:, :2 * n]), inputs=U,
                     guidewheel_force=W,
                     state_names=tuple(t_.coordinates) + tuple(f"{c}_dot" for c in
                                                                 t_.coordinates),
                     input_names=t_.inputs, wheel_names=tuple(t_.names[e] for e in wheels),
-                    configuration=t_.configuration, dt=dt, laws=laws)
+                    configuration=t_.configuration, dt=dt, laws=laws,
+                    state_units=unit + tuple(f"{u}/s" if u else "" for u in unit), meta=meta)
 
 
 def _run_length(duration, save_every) -> tuple[float, int]:
