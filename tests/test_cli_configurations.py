@@ -326,7 +326,6 @@ def test_the_preset_help_names_every_preset(capsys, command):
     ("--ramp", ["stability", "--ramp", "5:20"]),
     ("--limit-cycles", ["stability", "--limit-cycles"]),
     ("--contact-states", ["stability", "--contact-states"]),
-    ("--seeds", ["route", "ROUTE", "--seeds", "2"]),
 ])
 def test_each_refusal_of_a_bogie_layout_is_documented(capsys, tmp_path, monkeypatch, option,
                                                       argv):

@@ -173,8 +173,6 @@ def test_cli_ensemble_streams_members_to_a_directory(capsys, tmp_path):
     (["--out", "d"], "--out: only with --seeds"),
     (["--seeds", "2", "--netcdf", "a.nc"], "--netcdf: not with --seeds"),
     (["--seeds", "2", "--out", "no/such/dir"], "--out no/such/dir: its parent directory"),
-    (["--seeds", "2", "--preset", "generic-bogie-side"], "--seeds: ensembles apply to "
-                                                         "configuration 'airtrans' so far"),
 ])
 def test_cli_ensemble_bad_values_exit_2_with_one_line(capsys, tmp_path, monkeypatch, args,
                                                       match):
@@ -187,14 +185,3 @@ def test_cli_ensemble_bad_values_exit_2_with_one_line(capsys, tmp_path, monkeypa
     assert rc == 2 and o == "" and err.count("\n") == 1 and "Traceback" not in err, err
     assert re.search(match, err), err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["line.toml"]
-
-
-def test_cli_ensemble_of_a_bogie_layout_is_refused_before_any_output(capsys, tmp_path):
-    from pathlib import Path
-
-    example = Path(__file__).resolve().parents[1] / "examples" / "route_generic_bogie_side.toml"
-    out = tmp_path / "ens"
-    rc, o, err = _cli(capsys, "route", str(example), "--seeds", "2", "--out", str(out))
-    assert rc == 2 and o == "" and err.count("\n") == 1 and "Traceback" not in err, err
-    assert "--seeds: ensembles apply to configuration 'airtrans'" in err, err
-    assert "'bogie-side'" in err and not out.exists(), err

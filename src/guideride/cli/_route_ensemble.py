@@ -18,6 +18,11 @@ seed`` and the ``N - 1`` after it, so that the first member is the file's own ru
   member sends back is its summary;
 * ``--plot FILE``: the distribution of the peaks over the seeds
   (:meth:`~guideride.guideway.RouteEnsemble.plot`).
+
+Every layout runs: a bogie layout's (or a model file's) vehicle runs the table route
+for each seed; its members' NetCDF files are the table route's (``states`` by the
+table's state names, units in ``state_units``), its JSON adds ``configuration`` and
+``state_names``, and its ``stop_contacts`` are ``null`` (it has no guidebar stops).
 """
 
 from __future__ import annotations
@@ -201,9 +206,6 @@ def run_route_ensemble(route_file, *, seeds, workers=None, out=None, params_file
     except GuiderideError as exc:
         raise BadInput(f"{name}: {exc}") from None
     config = getattr(params, "configuration", "airtrans")
-    if config != "airtrans":   # before --out DIR is made
-        raise BadInput(f"--seeds: ensembles apply to configuration 'airtrans' so far, not to "
-                       f"{config!r} ({name}); run the route FILE without --seeds")
     check_plot(plot)
     out_dir = _out_dir(out)
     if out_dir is not None:
@@ -233,6 +235,8 @@ def run_route_ensemble(route_file, *, seeds, workers=None, out=None, params_file
     doc = {"command": "route", "mode": "ensemble", "route": route.name,
            "vehicle": params.name, "seeds": seed_list, "workers": ens.workers,
            "seconds": ens.seconds, "members": members, "statistics": stats}
+    if config != "airtrans":  # a table layout: its configuration and state names
+        doc["configuration"], doc["state_names"] = ens.layouts()[0]
     if out_dir is not None:
         write_netcdf(ens.to_xarray(), out_dir / "ensemble.nc")
         write_json(out_dir / "ensemble.json", doc)

@@ -11,6 +11,14 @@ vehicle, seed=seed)`` makes on its own: the same arithmetic, the same summary. W
 comes back per member is its :class:`~guideride.guideway.summary.RouteSummary` and
 its ``meta`` (a few kB: memory does not grow with the route's length); the time
 histories are streamed to disk only where ``netcdf_dir`` asks for them.
+
+A vehicle of a table layout (``bogie-side``, ``bogie-centre``, a model file's) runs
+:func:`guideride.guideway.table_route.run_table_route` with the member's seed; its
+summary is the table route's (``configuration``, ``state_names``, P_CT, ...), read by
+the ensemble through :class:`TableMemberSummary`, and its NetCDF is the table route's
+(``states`` by the table's state names, their units in ``state_units``). Its contact
+losses are counted from the guidewheels' contact records (each time a wheel leaves its
+wall or the beam); it has no guidebar stops, so its ``stop_contacts`` are NaN.
 """
 
 from __future__ import annotations
@@ -27,7 +35,7 @@ import numpy as np
 
 from ..errors import ParameterError
 
-__all__ = ["run_ensemble", "RouteEnsemble"]
+__all__ = ["run_ensemble", "RouteEnsemble", "TableMemberSummary"]
 
 
 @dataclass
@@ -73,8 +81,9 @@ class RouteEnsemble:
     def table(self) -> dict:
         """The members' headline numbers as arrays of shape (vehicles, seeds):
         ``peak_acceleration_m_s2`` and ``peak_jerk_m_s3`` (the largest magnitudes over
-        the passengers), ``contact_losses``, ``stop_contacts``, ``rk4_steps`` and
-        ``seconds`` (each member's own wall-clock time [s]).
+        the passengers), ``contact_losses``, ``stop_contacts`` (NaN for a table layout,
+        which has no guidebar stops), ``rk4_steps`` and ``seconds`` (each member's own
+        wall-clock time [s]).
 
         Examples
         --------
@@ -92,7 +101,9 @@ class RouteEnsemble:
             out["peak_acceleration_m_s2"][i, j] = abs(sm.peak_acceleration["value_m_s2"])
             out["peak_jerk_m_s3"][i, j] = abs(sm.peak_jerk["value_m_s3"])
             out["contact_losses"][i, j] = sum(e["kind"] == "contact_loss" for e in sm.events)
-            out["stop_contacts"][i, j] = sum(e["kind"] == "stop_contact" for e in sm.events)
+            out["stop_contacts"][i, j] = (  # a table layout has no guidebar stops
+                math.nan if isinstance(sm, TableMemberSummary)
+                else sum(e["kind"] == "stop_contact" for e in sm.events))
             out["rk4_steps"][i, j] = m["meta"].get("rk4_steps", math.nan)
             out["seconds"][i, j] = m["meta"].get("seconds", math.nan)
         return out
@@ -127,10 +138,32 @@ class RouteEnsemble:
                 for k, sec in enumerate(m["summary"].sections[:len(names)]):
                     a[m["vehicle"], col[m["seed"]], k] = sec.get(key, math.nan)
             data[f"section_{key}"] = (dims + ("section",), a, {"units": unit})
+        attrs = {"members": len(self.members), "workers": self.workers,
+                 "seconds": self.seconds}
+        layouts = self.layouts()
+        if layouts:  # a table layout's: its configuration and state names, per vehicle
+            attrs["configuration"] = " ".join(c for c, _ in layouts.values())
+            for i, (_, st) in layouts.items():
+                attrs[f"state_names_vehicle_{i}"] = " ".join(st)
         return xr.Dataset(data, coords={"vehicle": list(self.vehicles),
                                         "seed": list(self.seeds), "section": names},
-                          attrs={"members": len(self.members), "workers": self.workers,
-                                 "seconds": self.seconds})
+                          attrs=attrs)
+
+    def layouts(self) -> dict:
+        """The table layouts' vehicles: vehicle index -> (configuration, state names);
+        empty where every vehicle is an AIRTRANS.
+
+        Examples
+        --------
+        >>> RouteEnsemble([1], ["airtrans"], [], 1, 0.5).layouts()
+        {}
+        """
+        out = {}
+        for m in self.members:
+            meta = m["meta"]
+            if "state_names" in meta and m["vehicle"] not in out:
+                out[m["vehicle"]] = (meta["configuration"], list(meta["state_names"]))
+        return dict(sorted(out.items()))
 
     def plot(self, path=None):
         """The distribution over the seeds of each vehicle's peak ``|a|`` and peak
@@ -180,10 +213,102 @@ class RouteEnsemble:
                             for m in self.members]}
 
 
+@dataclass
+class TableMemberSummary:
+    """A table layout member's summary, read as the ensemble reads a
+    :class:`~guideride.guideway.summary.RouteSummary`.
+
+    Attributes
+    ----------
+    summary : dict
+        The table route's summary (:meth:`TableRouteResult.to_dict`).
+    peak_acceleration, peak_jerk : dict
+        ``value_m_s2`` / ``value_m_s3`` (the largest magnitude over the passengers) and
+        the route's ``limit_m_s2`` / ``limit_m_s3`` where it sets one.
+    events : list of dict
+        One ``{"kind": "contact_loss", "where": wheel}`` per time a guidewheel left its
+        wall (or the beam).
+    sections : list of dict
+        Per section ``name``, ``max_abs_acceleration_m_s2`` and ``max_abs_jerk_m_s3``.
+
+    Examples
+    --------
+    >>> TableMemberSummary.of({"peak_acceleration_m_s2": 0.5, "peak_jerk_m_s3": 0.2,
+    ...                        "limits": {}, "sections": []}, {}).peak_jerk
+    {'value_m_s3': 0.2}
+    """
+
+    summary: dict
+    peak_acceleration: dict
+    peak_jerk: dict
+    events: list
+    sections: list
+
+    @classmethod
+    def of(cls, summary: dict, losses: dict) -> TableMemberSummary:
+        """From a table route's summary and each wheel's number of contact losses.
+
+        Parameters
+        ----------
+        summary : dict
+            :meth:`TableRouteResult.to_dict`.
+        losses : dict
+            Wheel name -> how many times it left its wall.
+
+        Returns
+        -------
+        TableMemberSummary
+        """
+        lim = summary.get("limits", {})
+        pa = {"value_m_s2": float(summary["peak_acceleration_m_s2"])}
+        pj = {"value_m_s3": float(summary["peak_jerk_m_s3"])}
+        if "acceleration" in lim:
+            pa["limit_m_s2"] = float(lim["acceleration"]["limit"])
+        if "jerk" in lim:
+            pj["limit_m_s3"] = float(lim["jerk"]["limit"])
+        events = [{"kind": "contact_loss", "where": w} for w, k in losses.items()
+                  for _ in range(int(k))]
+        sections = [{"name": d["section"],
+                     "max_abs_acceleration_m_s2": d.get("peak_acceleration_m_s2", math.nan),
+                     "max_abs_jerk_m_s3": d.get("peak_jerk_m_s3", math.nan)}
+                    for d in summary.get("sections", [])]
+        return cls(summary, pa, pj, events, sections)
+
+    def to_dict(self) -> dict:
+        """The table route's summary with ``contact_losses`` (a copy), JSON-ready.
+
+        Returns
+        -------
+        dict
+        """
+        import copy
+
+        return {**copy.deepcopy(self.summary),
+                "contact_losses": sum(e["kind"] == "contact_loss" for e in self.events)}
+
+
+def _contact_losses(ds) -> dict:
+    """Wheel name -> how many times its contact record goes from touching to not (or
+    starts off its wall)."""
+    c = np.asarray(ds["contact"].values, dtype=bool)
+    lost = (~c[:1]).astype(int).sum(axis=0) + (c[:-1] & ~c[1:]).sum(axis=0)
+    return {str(w): int(k) for w, k in zip(ds["wheel"].values, lost, strict=True)}
+
+
 def _member(job):
+    route, params, seed, path, vi = job
+    if getattr(params, "configuration", "airtrans") != "airtrans":
+        from .table_route import run_table_route
+
+        res = run_table_route(route, params, seed=seed, netcdf=path)
+        summary = TableMemberSummary.of(res.to_dict(), _contact_losses(res.dataset))
+        meta = {"rk4_steps": res.summary["rk4_steps"], "seconds": res.summary["seconds"],
+                "configuration": res.summary["configuration"],
+                "state_names": list(res.summary["state_names"])}
+        return {"seed": seed, "vehicle": vi, "summary": summary, "meta": meta,
+                "netcdf": path}
     from .simulate import run_route
 
-    route, params, seed, path, vi = job
     res = run_route(route, params, seed=seed, netcdf=path)
     return {"seed": seed, "vehicle": vi, "summary": res.summary, "meta": res.meta,
             "netcdf": path}
@@ -205,7 +330,8 @@ def run_ensemble(route, *, seeds, vehicles=None, workers=None, netcdf_dir=None,
     seeds : sequence of int
         Roughness seeds (at least one; each gives independent wall realisations).
     vehicles : sequence of VehicleParameters, optional
-        The vehicles (default the route's ``[vehicle]``).
+        The vehicles (default the route's ``[vehicle]``); any layout (a bogie layout's
+        or a model file's vehicle runs the table route).
     workers : int, optional
         Worker processes (default one per core, at most one per member; 1 runs
         the members in this process).
@@ -224,8 +350,8 @@ def run_ensemble(route, *, seeds, vehicles=None, workers=None, netcdf_dir=None,
     ------
     ParameterError
         No seeds, a seed that is not an integer, ``workers < 1``, an output file that
-        exists already, a bogie layout's vehicle (not supported yet); and whatever
-        :func:`run_route` raises for a member.
+        exists already; and whatever :func:`run_route` (or, for a table layout,
+        :func:`~guideride.guideway.table_route.run_table_route`) raises for a member.
 
     Examples
     --------
@@ -257,11 +383,6 @@ def run_ensemble(route, *, seeds, vehicles=None, workers=None, netcdf_dir=None,
     vehicles = [route_vehicle(route)] if vehicles is None else list(vehicles)
     if not vehicles:
         raise ParameterError("vehicles", "needs at least one vehicle, got none")
-    for v in vehicles:
-        config = getattr(v, "configuration", "airtrans")
-        if config != "airtrans":
-            raise ParameterError("vehicles", f"ensembles apply to configuration 'airtrans' so "
-                                 f"far, not to {config!r} ({getattr(v, 'name', '?')})")
     n = len(seeds) * len(vehicles)
     if workers is None:
         workers = min(os.cpu_count() or 1, n)

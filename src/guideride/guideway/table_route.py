@@ -44,7 +44,7 @@ from ..units import G_STANDARD
 from .route_grid import TimeGrid, curving_alignment, jerk_of, step_chunk
 from .vehicle_model import compile_model, route_model
 
-__all__ = ["run_table_route", "TableRouteResult", "rk4_limit"]
+__all__ = ["run_table_route", "TableRouteResult", "rk4_limit", "state_units"]
 
 
 def rk4_limit(model, sigma=()) -> float:
@@ -151,7 +151,7 @@ class TableRouteResult:
         """
         from .result import RouteResult
 
-        return RouteResult.to_csv(self, path)
+        return RouteResult.to_csv(_WithStateUnits(self.dataset), path)
 
     def plot(self, path=None):
         """One figure against distance (:func:`guideride.plotting.table_route.
@@ -165,6 +165,32 @@ class TableRouteResult:
         from ..plotting import plot_table_route
 
         return plot_table_route(self, path)
+
+
+class _WithStateUnits:
+    """The dataset with ``states`` split into one variable per state, each with its
+    unit (``states_y_c`` [m] ...), for the CSV's column names (``states_y_c_m``, as the
+    AIRTRANS CSV's ``x_m_m``)."""
+
+    def __init__(self, ds):
+        self.ds = ds
+
+    def to_xarray(self):
+        import xarray as xr
+
+        ds = self.ds
+        if "states" not in ds or "state_units" not in ds.coords:
+            return ds
+        out = {}
+        for name in ds.data_vars:
+            if name != "states":
+                out[name] = ds[name]
+                continue
+            for j, (st, unit) in enumerate(zip(ds["state"].values, ds["state_units"].values,
+                                               strict=True)):
+                out[f"states_{st}"] = xr.DataArray(ds["states"].values[:, j], dims=("time",),
+                                                   attrs={"units": str(unit)})
+        return xr.Dataset(out, coords={"time": ds["time"]})
 
 
 def _front_station(table) -> float:
@@ -263,7 +289,7 @@ def _initial(cm, inputs, nx):
 
 
 def run_table_route(route, params, *, netcdf=None, progress=None,
-                    chunk_steps: int = 50_000) -> TableRouteResult:
+                    chunk_steps: int = 50_000, seed=None) -> TableRouteResult:
     """Run a route with a bogie layout (see the module notes).
 
     Parameters
@@ -278,6 +304,9 @@ def run_table_route(route, params, *, netcdf=None, progress=None,
         Where progress lines go.
     chunk_steps : int
         RK4 steps per compiled call.
+    seed : int, optional
+        Seed of the roughness realisations (default the file's ``[run] seed``; an
+        ensemble member's, :func:`guideride.guideway.run_ensemble`).
 
     Returns
     -------
@@ -324,7 +353,7 @@ def run_table_route(route, params, *, netcdf=None, progress=None,
                                        f"{hmax:.3g} s")
     align = route.alignment()
     path = None if align.is_straight else _path(p, table, route, prof, mdl)
-    wp = route.walls()
+    wp = route.walls(seed)
     inputs = _Inputs(cm, wp, kin, table, path)
     # the time grid: split where an input jumps at any station and at the dwells
     T = kin.duration
@@ -406,6 +435,32 @@ def run_table_route(route, params, *, netcdf=None, progress=None,
         summary["netcdf"] = out
     return TableRouteResult(route, p, summary, R["t"], R["s"], R["a_lat"], jerk,
                             R["roll_rate"], out, ds)
+
+
+def state_units(table) -> list:
+    """The unit of each state of a table (coordinates, then rates): ``m``, ``rad``,
+    ``m/s``, ``rad/s`` from the coordinates' kinds.
+
+    Parameters
+    ----------
+    table : ElementTable
+        The layout's table.
+
+    Returns
+    -------
+    list of str
+
+    Examples
+    --------
+    >>> from guideride.model.table import element_table
+    >>> from guideride.vehicle.configurations import generic_bogie_side
+    >>> state_units(element_table(generic_bogie_side()))[:2]
+    ['m', 'rad']
+    """
+    from ..model.model_file import COORDINATE_KINDS
+
+    unit = [COORDINATE_KINDS.get(k, "1") for k in table.kinds]
+    return unit + [f"{u}/s" for u in unit]
 
 
 def _uniform(t):
@@ -503,9 +558,12 @@ def _dataset(route, p, table, R, jerk, passengers, wheel_names, summary):
          "roll_rate": (("time",), R["roll_rate"], {"units": "rad/s"}),
          "F_wheel": (("time", "wheel"), R["F_wheel"], {"units": "N"}),
          "contact": (("time", "wheel"), R["F_wheel"] > 0.0),
-         "states": (("time", "state"), R["states"]),
+         "states": (("time", "state"), R["states"], {
+             "long_name": "coordinates and rates, by the table's state names; units in "
+                          "the coordinate state_units"}),
          "u": (("time", "input"), R["u"], {"units": "m"})},
         coords={"time": R["t"], "passenger": [float(x) for x in passengers],
-                "state": names, "input": list(table.inputs), "wheel": list(wheel_names)},
+                "state": names, "state_units": (("state",), state_units(table)),
+                "input": list(table.inputs), "wheel": list(wheel_names)},
         attrs={"route": route.name, "vehicle": p.name, "configuration": p.configuration,
                "roll": int(bool(p.roll)), "dt_s": summary["dt_s"]})
