@@ -172,3 +172,21 @@ def test_cli_bad_ensemble_options_of_a_bogie_layout(capsys, tmp_path, monkeypatc
     err = bad(capsys, "route", str(f), *args)
     assert match in err, err
     assert sorted(p.name for p in tmp_path.iterdir()) == ["line.toml"]
+
+
+@pytest.mark.parametrize(("args", "text", "match"), [
+    (["--dof", "4"], BEAM_ROUTE, "run.dof: the 4-DOF model"),
+    (["--slip", "report"], BEAM_ROUTE, "run.slip"),
+    ([], BEAM_ROUTE.replace('dt = "1e-3 s"', 'dt = "0.05 s"').replace('"50 Hz"', '"20 Hz"'),
+     "run.dt: dt = 0.05 s is beyond the RK4 stability limit"),
+    ([], BEAM_ROUTE.replace('"50 Hz"', '"300 Hz"'), "run.output_rate"),
+])
+def test_cli_a_bad_bogie_route_is_refused_before_any_output(capsys, tmp_path, monkeypatch,
+                                                            args, text, match):
+    # checked before the progress line and --out DIR (not by the first member)
+    monkeypatch.chdir(tmp_path)
+    f = tmp_path / "line.toml"
+    f.write_text(text, encoding="utf-8")
+    err = bad(capsys, "route", str(f), "--seeds", "2", "--out", "ens", *args)
+    assert match in err, err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["line.toml"]

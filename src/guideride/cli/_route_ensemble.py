@@ -206,6 +206,13 @@ def run_route_ensemble(route_file, *, seeds, workers=None, out=None, params_file
     except GuiderideError as exc:
         raise BadInput(f"{name}: {exc}") from None
     config = getattr(params, "configuration", "airtrans")
+    if config != "airtrans":  # a bad file is refused before --out DIR or any line
+        from ..guideway.table_route import check_table_route
+
+        try:
+            check_table_route(route, params)
+        except GuiderideError as exc:
+            raise BadInput(f"{name}: {exc}") from None
     check_plot(plot)
     out_dir = _out_dir(out)
     if out_dir is not None:

@@ -44,7 +44,8 @@ from ..units import G_STANDARD
 from .route_grid import TimeGrid, curving_alignment, jerk_of, step_chunk
 from .vehicle_model import compile_model, route_model
 
-__all__ = ["run_table_route", "TableRouteResult", "rk4_limit", "state_units"]
+__all__ = ["run_table_route", "check_table_route", "TableRouteResult", "rk4_limit",
+           "state_units"]
 
 
 def rk4_limit(model, sigma=()) -> float:
@@ -288,37 +289,34 @@ def _initial(cm, inputs, nx):
     return settle(x)
 
 
-def run_table_route(route, params, *, netcdf=None, progress=None,
-                    chunk_steps: int = 50_000, seed=None) -> TableRouteResult:
-    """Run a route with a bogie layout (see the module notes).
+def check_table_route(route, params) -> None:
+    """Check a route and a bogie layout's vehicle as :func:`run_table_route` does before
+    it integrates (the run's keys, the guidance's vocabulary, the model, ``run.dt``
+    against the RK4 stability limit, ``run.output_rate``), without running it: an
+    ensemble refuses a bad file before it writes anything.
 
     Parameters
     ----------
     route : Route
-        From :func:`guideride.guideway.load_route`.
+        The route.
     params : ConfigurationParameters
-        The vehicle (:func:`guideride.guideway.vehicle_model.route_vehicle`).
-    netcdf : str or Path, optional
-        Where to write the time histories (NetCDF); none by default.
-    progress : file, optional
-        Where progress lines go.
-    chunk_steps : int
-        RK4 steps per compiled call.
-    seed : int, optional
-        Seed of the roughness realisations (default the file's ``[run] seed``; an
-        ensemble member's, :func:`guideride.guideway.run_ensemble`).
+        The vehicle.
 
-    Returns
-    -------
-    TableRouteResult
+    Raises
+    ------
+    ParameterError
+        What :func:`run_table_route` would raise before its first step.
     """
-    from ..comfort.curve_transition import curve_transition_comfort
+    _setup(route, params)
+
+
+def _setup(route, params) -> dict:
+    """What :func:`run_table_route` checks and builds before the time grid."""
     from ..model.table import element_table
     from ..vehicle.law_tables import law_parameters
     from . import speed as SP
     from .route_file import check_guidance, check_run
 
-    t_start = _time.perf_counter()
     check_run(route)
     config = params.configuration
     check_guidance(route, config)
@@ -351,6 +349,45 @@ def run_table_route(route, params, *, netcdf=None, progress=None,
                                        f"{hmax:.4g} s of configuration {config!r} between "
                                        f"{v_low:.4g} and {v_hi:.4g} m/s; use dt <= "
                                        f"{hmax:.3g} s")
+    rate_hz = float(run["output_rate"])
+    every = int(round(1.0 / (rate_hz * dt)))
+    if every < 1 or abs(every * dt * rate_hz - 1.0) > 1e-9:
+        raise ParameterError("run.output_rate", f"1 / output_rate must be a multiple of dt = "
+                                                f"{dt:g} s, got {rate_hz:g} Hz")
+    return {"config": config, "xf": xf, "prof": prof, "mdl": mdl, "cm": cm, "dt": dt,
+            "kin": kin, "sigma": sigma, "rate_hz": rate_hz, "every": every}
+
+
+def run_table_route(route, params, *, netcdf=None, progress=None,
+                    chunk_steps: int = 50_000, seed=None) -> TableRouteResult:
+    """Run a route with a bogie layout (see the module notes).
+
+    Parameters
+    ----------
+    route : Route
+        From :func:`guideride.guideway.load_route`.
+    params : ConfigurationParameters
+        The vehicle (:func:`guideride.guideway.vehicle_model.route_vehicle`).
+    netcdf : str or Path, optional
+        Where to write the time histories (NetCDF); none by default.
+    progress : file, optional
+        Where progress lines go.
+    chunk_steps : int
+        RK4 steps per compiled call.
+    seed : int, optional
+        Seed of the roughness realisations (default the file's ``[run] seed``; an
+        ensemble member's, :func:`guideride.guideway.run_ensemble`).
+
+    Returns
+    -------
+    TableRouteResult
+    """
+    from ..comfort.curve_transition import curve_transition_comfort
+
+    t_start = _time.perf_counter()
+    su = _setup(route, params)
+    config, run, prof, mdl, cm = su["config"], route.run, su["prof"], su["mdl"], su["cm"]
+    p, table, dt, kin, sigma = mdl.params, mdl.table, su["dt"], su["kin"], su["sigma"]
     align = route.alignment()
     path = None if align.is_straight else _path(p, table, route, prof, mdl)
     wp = route.walls(seed)
@@ -358,11 +395,7 @@ def run_table_route(route, params, *, netcdf=None, progress=None,
     # the time grid: split where an input jumps at any station and at the dwells
     T = kin.duration
     n_uni = int(math.ceil(T / dt - 1e-9))
-    rate_hz = float(run["output_rate"])
-    every = int(round(1.0 / (rate_hz * dt)))
-    if every < 1 or abs(every * dt * rate_hz - 1.0) > 1e-9:
-        raise ParameterError("run.output_rate", f"1 / output_rate must be a multiple of dt = "
-                                                f"{dt:g} s, got {rate_hz:g} Hz")
+    rate_hz, every = su["rate_hz"], su["every"]
     s_end = float(kin.state(np.array([T]))[0][0])
     jumps = []
     for prof_w in {id(wp.left): wp.left, id(wp.right): wp.right}.values():
