@@ -306,6 +306,29 @@ def check_table_route(route, params) -> None:
     ------
     ParameterError
         What :func:`run_table_route` would raise before its first step.
+
+    Examples
+    --------
+    >>> from guideride.guideway import loads_route
+    >>> from guideride.vehicle.configurations import generic_bogie_centre
+    >>> r = loads_route('''
+    ... [vehicle]
+    ... preset = "generic-bogie-centre"
+    ... [run]
+    ... dt = "0.05 s"
+    ... output_rate = "20 Hz"
+    ... jerk_cutoff = "2 Hz"
+    ... [speed]
+    ... cruise = "10 m/s"
+    ... [[section]]
+    ... type = "tangent"
+    ... length = "5 m"
+    ... ''')
+    >>> try:
+    ...     check_table_route(r, generic_bogie_centre())
+    ... except ParameterError as exc:
+    ...     print(str(exc)[:53])
+    run.dt: dt = 0.05 s is beyond the RK4 stability limit
     """
     _setup(route, params)
 
