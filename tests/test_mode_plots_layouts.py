@@ -71,7 +71,7 @@ def test_the_bodies_wheels_and_tyres_are_read_off_the_table():
     y_wheel = G.wall_half_width - G.wheel_radius
     assert sorted({y for _, y in wheels}) == pytest.approx([-y_wheel, y_wheel])
     # one tyre per axle, at the bogie centres +- a
-    assert sorted(round(x, 9) for *_, x in plan.tyres) == pytest.approx(
+    assert sorted(round(x, 9) for *_, x, _ in plan.tyres) == pytest.approx(
         sorted(s * SIDE.l + d * SIDE.a for s in (1, -1) for d in (1, -1)))
     # the carbody spans every element station; a bogie frame its own elements'
     _, _, _, _, reach, _ = plan.bodies[0]
@@ -98,7 +98,7 @@ def test_a_bogie_displacement_moves_that_bogie_its_wheels_and_tyres_only():
     front = still["guidewheels"][0] > 0
     np.testing.assert_allclose(dy[front], 0.1)
     np.testing.assert_allclose(dy[~front], 0.0)
-    for name, _, owner, _ in plan.tyres:
+    for name, _, owner, _, _ in plan.tyres:
         d = moved[f"tyre_{name}l"][1] - still[f"tyre_{name}l"][1]
         np.testing.assert_allclose(d, 0.1 if plan.bodies[owner][0] == "y_1" else 0.0)
 
@@ -113,7 +113,7 @@ def test_a_bogie_yaw_turns_its_wheels_about_its_centre_and_heads_its_tyres():
     rear = x < 0
     np.testing.assert_allclose(dy[rear], (x[rear] + CENTRE.l) * psi, atol=1e-15)
     np.testing.assert_allclose(dy[~rear], 0.0)
-    for name, _, owner, _ in plan.tyres:
+    for name, _, owner, _, _ in plan.tyres:
         tx, ty = moved[f"tyre_{name}r"]
         slope = (ty[1] - ty[0]) / (tx[1] - tx[0])
         assert slope == pytest.approx(psi if plan.bodies[owner][0] == "y_2" else 0.0)
@@ -199,3 +199,21 @@ def test_cli_a_bad_figure_file_of_a_bogie_layout_exits_2_in_one_line(capsys, tmp
     err = bad(capsys, "modes", "--preset", "generic-bogie-side", option, name)
     assert match in err and name in err, err
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_model_file_of_the_airtrans_steers_its_tyres_by_theta(tmp_path):
+    # the report's slip theta - x_m'/V has the opposite sign to the bogies' slip: the
+    # tyres turn by +theta, and the steer's torque element (which acts on theta alone)
+    # is the same axle's tyre, not a second one
+    from guideride.model.model_export import dumps_model
+    from guideride.model.model_vehicle import model_vehicle
+
+    mv = model_vehicle(dumps_model(gr.airtrans()))
+    t = mv.table
+    plan = table_plan(t)
+    assert len(plan.tyres) == 2
+    assert [plan.bodies[k][0] for _, _, k, _, _ in plan.tyres] == ["x_m", "x_m"]
+    moved = table_plan_lines(t, plan, _z(t, theta_f=0.1))
+    front = [n for n, _, _, x, _ in plan.tyres if x > 0][0]
+    tx, ty = moved[f"tyre_{front}l"]
+    assert (ty[1] - ty[0]) / (tx[1] - tx[0]) == pytest.approx(0.1)

@@ -23,8 +23,10 @@ and the heading coordinate at the same station (``coordinate_stations``), drawn 
 box over the stations of the elements that act on it; the guidewheels are the elements
 with a guidance input, at their stations, each displaced by ``-(a_z . z) / a_u`` (the
 wheel's own lateral displacement, read off its argument row); the tyres are the elements
-whose argument has a displacement and a rate part and no input (a slip), turned by
-``-(a_z . z)`` (their heading). A roll coordinate cannot be seen from above: its
+whose argument has a displacement and a rate part and no input (a slip), turned to
+their heading, the slip's displacement part ``a_z . z`` with the sign that makes the
+slip ``heading - lateral rate / V`` (read off its rate part). A roll coordinate cannot
+be seen from above: its
 normalised shape is written in the panel's title (``roll phi_c +0.19``, positive left
 side down).
 """
@@ -205,8 +207,10 @@ class TablePlan:
     wheels : tuple of (str, int, int, float, float, float)
         Each guidewheel element's name, its index, its body, its station [m], its lateral
         position at rest [m] and ``1 / a_u`` of its input [-].
-    tyres : tuple of (str, int, int, float)
-        Each tyre's element name, its index, its body and its station [m].
+    tyres : tuple of (str, int, int, float, float)
+        Each tyre's element name, its index, its body, its station [m] and the sign of
+        its slip (the slip is ``sign (heading - lateral rate / V)``: -1 for the bogie
+        layouts' ``(y' + x psi')/V - psi``, +1 for the report's ``theta - x_m'/V``).
     roll : tuple of str
         The roll coordinates (shown in the titles).
     main : int
@@ -226,9 +230,10 @@ class TablePlan:
     geometry: TablePlanGeometry
 
 
-def _body_of(table, column, bodies) -> int:
-    """The body (index into ``bodies``) whose coordinates an element acts on most."""
-    best, owner = 0.0, 0
+def _body_of(table, column, bodies, default: int = 0) -> int:
+    """The body (index into ``bodies``) whose coordinates an element acts on most
+    (``default`` where it acts on none of them: a wheel assembly's steer alone)."""
+    best, owner = 0.0, default
     for k, (_, iy, ip, *_) in enumerate(bodies):
         w = sum(abs(float(column[i])) for i in (iy, ip) if i >= 0)
         if w > best:
@@ -295,7 +300,7 @@ def table_plan(table, *, geometry: TablePlanGeometry | None = None) -> TablePlan
     beam = bool(sides) and all(s == "beam" for s in sides)
     wheels, tyres, seen = [], [], set()
     for e, name in enumerate(table.names):
-        owner = _body_of(table, b[:, e], bodies)
+        owner = _body_of(table, b[:, e], bodies, main_body)
         inputs = np.flatnonzero(a_u[e])
         if inputs.size == 1 and np.any(a_z[e]):
             j, gain = int(inputs[0]), float(a_u[e, inputs[0]])
@@ -309,7 +314,11 @@ def table_plan(table, *, geometry: TablePlanGeometry | None = None) -> TablePlan
             key = (owner, round(float(est[e]), 9))  # one tyre per axle (force and moment)
             if key not in seen:
                 seen.add(key)
-                tyres.append((name, e, owner, float(est[e])))
+                # the slip is sign (heading - lateral rate / V): the sign from the rate part
+                lat = [i for i, k in enumerate(kinds) if k == "lateral"]
+                rate = a_v[e, lat] if lat else a_v[e]
+                sign = -1.0 if rate[int(np.argmax(np.abs(rate)))] > 0 else 1.0
+                tyres.append((name, e, owner, float(est[e]), sign))
     roll = tuple(names[i] for i, k in enumerate(kinds) if k == "roll")
     return TablePlan(tuple(bodies), tuple(wheels), tuple(tyres), roll, main_body, beam, g)
 
@@ -370,8 +379,8 @@ def table_plan_lines(table, plan: TablePlan, z) -> dict:
         px, py = point(k, x, 0.0)
         out[f"arm_{name}"] = (np.array([px, x]), np.array([py, y]))
     out["guidewheels"] = (np.array(wx), np.array(wy))
-    for name, e, k, x in plan.tyres:
-        heading = -float(a_z[e] @ z)
+    for name, e, k, x, sign in plan.tyres:
+        heading = sign * float(a_z[e] @ z)
         for side, eta in (("l", g.track_half_width), ("r", -g.track_half_width)):
             px, py = point(k, x, eta)
             dx, dy = g.tyre_half_length, g.tyre_half_length * heading  # small angles
