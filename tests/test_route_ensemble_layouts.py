@@ -6,19 +6,25 @@ units of a bogie route's CSV columns."""
 
 from __future__ import annotations
 
+import io
 import json
 import math
 
-import numpy as np
-import pytest
-import xarray as xr
-from cli_helpers import bad, run
+import matplotlib
 
-from guideride.guideway import ensemble as E
-from guideride.guideway import loads_route, run_ensemble
-from guideride.guideway.table_route import run_table_route, state_units
-from guideride.guideway.vehicle_model import route_vehicle
-from guideride.model.table import element_table
+matplotlib.use("Agg")
+
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pytest  # noqa: E402
+import xarray as xr  # noqa: E402
+from cli_helpers import bad, run  # noqa: E402
+
+from guideride.guideway import ensemble as E  # noqa: E402
+from guideride.guideway import loads_route, run_ensemble  # noqa: E402
+from guideride.guideway.table_route import run_table_route, state_units  # noqa: E402
+from guideride.guideway.vehicle_model import route_vehicle  # noqa: E402
+from guideride.model.table import element_table  # noqa: E402
 
 BEAM_ROUTE = '''name = "rough beam"
 [vehicle]
@@ -121,9 +127,12 @@ def test_cli_ensemble_of_a_bogie_layout(capsys, tmp_path):
     # 'airtrans' so far"
     f, out = tmp_path / "line.toml", tmp_path / "ens"
     f.write_text(SIDE_ROUTE, encoding="utf-8")
+    png = tmp_path / "ens.png"
     rc, o, err = run(capsys, "route", str(f), "--seeds", "2", "--workers", "1", "--out",
-                     str(out), "--json")
+                     str(out), "--json", "--plot", str(png))
     assert rc == 0, err
+    img = plt.imread(io.BytesIO(png.read_bytes()))
+    assert float(img[..., :3].std()) > 0.02  # the peaks' distributions drawn
     doc = json.loads(o)
     assert doc["seeds"] == [3, 4] and doc["configuration"] == "bogie-side"
     assert doc["state_names"][:7] == STATES
