@@ -20,9 +20,10 @@ import pytest  # noqa: E402
 import xarray as xr  # noqa: E402
 from cli_helpers import bad, run  # noqa: E402
 
+from guideride.analysis.timedomain.table_run import state_units  # noqa: E402
 from guideride.guideway import ensemble as E  # noqa: E402
 from guideride.guideway import loads_route, run_ensemble  # noqa: E402
-from guideride.guideway.table_route import run_table_route, state_units  # noqa: E402
+from guideride.guideway.table_route import run_table_route  # noqa: E402
 from guideride.guideway.vehicle_model import route_vehicle  # noqa: E402
 from guideride.model.table import element_table  # noqa: E402
 

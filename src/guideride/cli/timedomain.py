@@ -94,13 +94,13 @@ def _state_columns(p, state_names) -> list[str]:
     """CSV column names of a table run's states, with units from the coordinates' kinds
     (``y_c_m``, ``psi_c_rad``, ``y_c_dot_m_s``, ``psi_c_dot_rad_s``), as the AIRTRANS
     columns have."""
-    from ..model.model_file import COORDINATE_KINDS
+    from ..analysis.timedomain.table_run import state_units
     from ..model.table import element_table
 
     t = element_table(p)
-    unit = {c: COORDINATE_KINDS.get(k, "") for c, k in zip(t.coordinates, t.kinds, strict=True)}
-    unit.update({f"{c}_dot": f"{u}_s" for c, u in unit.items() if u})
-    return [f"{n}_{unit[n]}" if unit.get(n) else n for n in state_names]
+    names = list(t.coordinates) + [f"{c}_dot" for c in t.coordinates]
+    unit = dict(zip(names, state_units(t), strict=True))
+    return [f"{n}_{unit[n].replace('/', '_')}" if unit.get(n) else n for n in state_names]
 
 
 def _simulate_table(p, config, prof, walls, model_kind, dof, method, T, dt, save_dt, as_json,

@@ -38,14 +38,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._kernels import route as _k
+from ..analysis.timedomain.table_run import state_units
 from ..errors import ModelError, ParameterError
 from ..model.laws import GuidewheelLaw
 from ..units import G_STANDARD
 from .route_grid import TimeGrid, curving_alignment, jerk_of, step_chunk
 from .vehicle_model import compile_model, route_model
 
-__all__ = ["run_table_route", "check_table_route", "TableRouteResult", "rk4_limit",
-           "state_units"]
+__all__ = ["run_table_route", "check_table_route", "TableRouteResult", "rk4_limit"]
 
 
 def rk4_limit(model, sigma=()) -> float:
@@ -491,32 +491,6 @@ def run_table_route(route, params, *, netcdf=None, progress=None,
         summary["netcdf"] = out
     return TableRouteResult(route, p, summary, R["t"], R["s"], R["a_lat"], jerk,
                             R["roll_rate"], out, ds)
-
-
-def state_units(table) -> list:
-    """The unit of each state of a table (coordinates, then rates): ``m``, ``rad``,
-    ``m/s``, ``rad/s`` from the coordinates' kinds.
-
-    Parameters
-    ----------
-    table : ElementTable
-        The layout's table.
-
-    Returns
-    -------
-    list of str
-
-    Examples
-    --------
-    >>> from guideride.model.table import element_table
-    >>> from guideride.vehicle.configurations import generic_bogie_side
-    >>> state_units(element_table(generic_bogie_side()))[:2]
-    ['m', 'rad']
-    """
-    from ..model.model_file import COORDINATE_KINDS
-
-    unit = [COORDINATE_KINDS.get(k, "1") for k in table.kinds]
-    return unit + [f"{u}/s" for u in unit]
 
 
 def _uniform(t):

@@ -21,7 +21,7 @@ from ...errors import ModelError, ParameterError
 from ...model.equations import NonlinearModel
 from ...model.laws import GuidewheelLaw, gate_forces, table_nonlinear_laws
 
-__all__ = ["TableRun", "simulate_table"]
+__all__ = ["TableRun", "simulate_table", "state_units"]
 
 #: The most steps one run may take.
 MAX_TABLE_STEPS = 2_000_000
@@ -222,6 +222,32 @@ class TableRun:
         return save_table_run_figure(self, path, title=title)
 
 
+def state_units(table) -> list:
+    """The unit of each state of a table (coordinates, then rates): ``m``, ``rad``,
+    ``m/s``, ``rad/s`` from the coordinates' kinds.
+
+    Parameters
+    ----------
+    table : ElementTable
+        The layout's table.
+
+    Returns
+    -------
+    list of str
+
+    Examples
+    --------
+    >>> from guideride.model.table import element_table
+    >>> from guideride.vehicle.configurations import generic_bogie_side
+    >>> state_units(element_table(generic_bogie_side()))[:2]
+    ['m', 'rad']
+    """
+    from ...model.model_file import COORDINATE_KINDS
+
+    unit = [COORDINATE_KINDS.get(k, "1") for k in table.kinds]
+    return unit + [f"{u}/s" for u in unit]
+
+
 def _inputs_at(profiles, table, V: float, t) -> np.ndarray:
     """The guidance inputs (R, m) at the times ``t`` (R,): the input at station ``x_i``
     reads its wall (or the beam) at ``s = V t - (x_1 - x_i)``."""
@@ -333,9 +359,6 @@ def simulate_table(params, profiles, *, duration: float, dt: float | None = None
     Y = X[:, :n] @ pz + X[:, n:2 * n] @ pv + D[:, n:2 * n] @ (pa + ell_row)
     wheels, wheel_forces = _wheels(params, nm, groups)
     W = wheel_forces(S)
-    from ...model.model_file import COORDINATE_KINDS
-
-    unit = tuple(COORDINATE_KINDS.get(k, "") for k in t_.kinds)
     meta = {"vehicle": getattr(params, "name", None), "V_m_s": float(V),
             "ell_m": float(params.ell), "input": getattr(profiles, "name", None)}
     return TableRun(t=ts, y=Y, states=np.ascontiguousarray(X[:, :2 * n]), inputs=U,
@@ -344,7 +367,7 @@ def simulate_table(params, profiles, *, duration: float, dt: float | None = None
                                                                 t_.coordinates),
                     input_names=t_.inputs, wheel_names=tuple(t_.names[e] for e in wheels),
                     configuration=t_.configuration, dt=dt, laws=laws,
-                    state_units=unit + tuple(f"{u}/s" if u else "" for u in unit), meta=meta)
+                    state_units=tuple(state_units(t_)), meta=meta)
 
 
 def _run_length(duration, save_every) -> tuple[float, int]:
