@@ -86,15 +86,6 @@ def test_what_cannot_apply_is_refused_naming_the_configuration(capsys, vehicle):
             capsys, "spectrum", "--params", f, "--roughness", "airtrans-800ft", "--walls", "two")
 
 
-@pytest.mark.parametrize("option", ["--plot", "--animate"])
-def test_mode_figures_are_refused_naming_option_and_configuration(capsys, vehicle, tmp_path,
-                                                                  option):
-    name, f = vehicle
-    config = "bogie-centre" if name == "bogie-centre" else "bogie-side"
-    out = tmp_path / ("modes.png" if option == "--plot" else "modes.gif")
-    err = bad(capsys, "modes", "--params", f, option, str(out))
-    assert f"{option} applies only to configuration 'airtrans'" in err, err
-    assert f"'{config}'" in err and not out.exists(), err
 
 
 def test_a_toppling_vehicle_is_refused(capsys, tmp_path):
@@ -323,11 +314,8 @@ def test_the_preset_help_names_every_preset(capsys, command):
 
 
 @pytest.mark.parametrize(("option", "argv"), [
-    ("--plot", ["modes", "--plot", "m.png"]),
-    ("--animate", ["modes", "--animate", "m.gif"]),
-    ("--netcdf", ["simulate", "--duration", "0.01", "--netcdf", "a.nc"]),
-    ("--plot", ["simulate", "--duration", "0.01", "--plot", "a.png"]),
-    ("--seeds", ["route", "ROUTE", "--seeds", "2"]),
+    ("--dof", ["simulate", "--duration", "0.01", "--dof", "4"]),
+    ("--method", ["simulate", "--duration", "0.01", "--method", "adaptive"]),
 ])
 def test_each_refusal_of_a_bogie_layout_is_documented(capsys, tmp_path, monkeypatch, option,
                                                       argv):

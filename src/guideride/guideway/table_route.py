@@ -38,13 +38,14 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from .._kernels import route as _k
+from ..analysis.timedomain.table_run import state_units
 from ..errors import ModelError, ParameterError
 from ..model.laws import GuidewheelLaw
 from ..units import G_STANDARD
 from .route_grid import TimeGrid, curving_alignment, jerk_of, step_chunk
 from .vehicle_model import compile_model, route_model
 
-__all__ = ["run_table_route", "TableRouteResult", "rk4_limit"]
+__all__ = ["run_table_route", "check_table_route", "TableRouteResult", "rk4_limit"]
 
 
 def rk4_limit(model, sigma=()) -> float:
@@ -151,7 +152,7 @@ class TableRouteResult:
         """
         from .result import RouteResult
 
-        return RouteResult.to_csv(self, path)
+        return RouteResult.to_csv(_WithStateUnits(self.dataset), path)
 
     def plot(self, path=None):
         """One figure against distance (:func:`guideride.plotting.table_route.
@@ -165,6 +166,32 @@ class TableRouteResult:
         from ..plotting import plot_table_route
 
         return plot_table_route(self, path)
+
+
+class _WithStateUnits:
+    """The dataset with ``states`` split into one variable per state, each with its
+    unit (``states_y_c`` [m] ...), for the CSV's column names (``states_y_c_m``, as the
+    AIRTRANS CSV's ``x_m_m``)."""
+
+    def __init__(self, ds):
+        self.ds = ds
+
+    def to_xarray(self):
+        import xarray as xr
+
+        ds = self.ds
+        if "states" not in ds or "state_units" not in ds.coords:
+            return ds
+        out = {}
+        for name in ds.data_vars:
+            if name != "states":
+                out[name] = ds[name]
+                continue
+            for j, (st, unit) in enumerate(zip(ds["state"].values, ds["state_units"].values,
+                                               strict=True)):
+                out[f"states_{st}"] = xr.DataArray(ds["states"].values[:, j], dims=("time",),
+                                                   attrs={"units": str(unit)})
+        return xr.Dataset(out, coords={"time": ds["time"]})
 
 
 def _front_station(table) -> float:
@@ -262,34 +289,57 @@ def _initial(cm, inputs, nx):
     return settle(x)
 
 
-def run_table_route(route, params, *, netcdf=None, progress=None,
-                    chunk_steps: int = 50_000) -> TableRouteResult:
-    """Run a route with a bogie layout (see the module notes).
+def check_table_route(route, params) -> None:
+    """Check a route and a bogie layout's vehicle as :func:`run_table_route` does before
+    it integrates (the run's keys, the guidance's vocabulary, the model, ``run.dt``
+    against the RK4 stability limit, ``run.output_rate``), without running it: an
+    ensemble refuses a bad file before it writes anything.
 
     Parameters
     ----------
     route : Route
-        From :func:`guideride.guideway.load_route`.
+        The route.
     params : ConfigurationParameters
-        The vehicle (:func:`guideride.guideway.vehicle_model.route_vehicle`).
-    netcdf : str or Path, optional
-        Where to write the time histories (NetCDF); none by default.
-    progress : file, optional
-        Where progress lines go.
-    chunk_steps : int
-        RK4 steps per compiled call.
+        The vehicle.
 
-    Returns
-    -------
-    TableRouteResult
+    Raises
+    ------
+    ParameterError
+        What :func:`run_table_route` would raise before its first step.
+
+    Examples
+    --------
+    >>> from guideride.guideway import loads_route
+    >>> from guideride.vehicle.configurations import generic_bogie_centre
+    >>> r = loads_route('''
+    ... [vehicle]
+    ... preset = "generic-bogie-centre"
+    ... [run]
+    ... dt = "0.05 s"
+    ... output_rate = "20 Hz"
+    ... jerk_cutoff = "2 Hz"
+    ... [speed]
+    ... cruise = "10 m/s"
+    ... [[section]]
+    ... type = "tangent"
+    ... length = "5 m"
+    ... ''')
+    >>> try:
+    ...     check_table_route(r, generic_bogie_centre())
+    ... except ParameterError as exc:
+    ...     print(str(exc)[:53])
+    run.dt: dt = 0.05 s is beyond the RK4 stability limit
     """
-    from ..comfort.curve_transition import curve_transition_comfort
+    _setup(route, params)
+
+
+def _setup(route, params) -> dict:
+    """What :func:`run_table_route` checks and builds before the time grid."""
     from ..model.table import element_table
     from ..vehicle.law_tables import law_parameters
     from . import speed as SP
     from .route_file import check_guidance, check_run
 
-    t_start = _time.perf_counter()
     check_run(route)
     config = params.configuration
     check_guidance(route, config)
@@ -322,18 +372,53 @@ def run_table_route(route, params, *, netcdf=None, progress=None,
                                        f"{hmax:.4g} s of configuration {config!r} between "
                                        f"{v_low:.4g} and {v_hi:.4g} m/s; use dt <= "
                                        f"{hmax:.3g} s")
-    align = route.alignment()
-    path = None if align.is_straight else _path(p, table, route, prof, mdl)
-    wp = route.walls()
-    inputs = _Inputs(cm, wp, kin, table, path)
-    # the time grid: split where an input jumps at any station and at the dwells
-    T = kin.duration
-    n_uni = int(math.ceil(T / dt - 1e-9))
     rate_hz = float(run["output_rate"])
     every = int(round(1.0 / (rate_hz * dt)))
     if every < 1 or abs(every * dt * rate_hz - 1.0) > 1e-9:
         raise ParameterError("run.output_rate", f"1 / output_rate must be a multiple of dt = "
                                                 f"{dt:g} s, got {rate_hz:g} Hz")
+    return {"config": config, "xf": xf, "prof": prof, "mdl": mdl, "cm": cm, "dt": dt,
+            "kin": kin, "sigma": sigma, "rate_hz": rate_hz, "every": every}
+
+
+def run_table_route(route, params, *, netcdf=None, progress=None,
+                    chunk_steps: int = 50_000, seed=None) -> TableRouteResult:
+    """Run a route with a bogie layout (see the module notes).
+
+    Parameters
+    ----------
+    route : Route
+        From :func:`guideride.guideway.load_route`.
+    params : ConfigurationParameters
+        The vehicle (:func:`guideride.guideway.vehicle_model.route_vehicle`).
+    netcdf : str or Path, optional
+        Where to write the time histories (NetCDF); none by default.
+    progress : file, optional
+        Where progress lines go.
+    chunk_steps : int
+        RK4 steps per compiled call.
+    seed : int, optional
+        Seed of the roughness realisations (default the file's ``[run] seed``; an
+        ensemble member's, :func:`guideride.guideway.run_ensemble`).
+
+    Returns
+    -------
+    TableRouteResult
+    """
+    from ..comfort.curve_transition import curve_transition_comfort
+
+    t_start = _time.perf_counter()
+    su = _setup(route, params)
+    config, run, prof, mdl, cm = su["config"], route.run, su["prof"], su["mdl"], su["cm"]
+    p, table, dt, kin, sigma = mdl.params, mdl.table, su["dt"], su["kin"], su["sigma"]
+    align = route.alignment()
+    path = None if align.is_straight else _path(p, table, route, prof, mdl)
+    wp = route.walls(seed)
+    inputs = _Inputs(cm, wp, kin, table, path)
+    # the time grid: split where an input jumps at any station and at the dwells
+    T = kin.duration
+    n_uni = int(math.ceil(T / dt - 1e-9))
+    rate_hz, every = su["rate_hz"], su["every"]
     s_end = float(kin.state(np.array([T]))[0][0])
     jumps = []
     for prof_w in {id(wp.left): wp.left, id(wp.right): wp.right}.values():
@@ -503,9 +588,12 @@ def _dataset(route, p, table, R, jerk, passengers, wheel_names, summary):
          "roll_rate": (("time",), R["roll_rate"], {"units": "rad/s"}),
          "F_wheel": (("time", "wheel"), R["F_wheel"], {"units": "N"}),
          "contact": (("time", "wheel"), R["F_wheel"] > 0.0),
-         "states": (("time", "state"), R["states"]),
+         "states": (("time", "state"), R["states"], {
+             "long_name": "coordinates and rates, by the table's state names; units in "
+                          "the coordinate state_units"}),
          "u": (("time", "input"), R["u"], {"units": "m"})},
         coords={"time": R["t"], "passenger": [float(x) for x in passengers],
-                "state": names, "input": list(table.inputs), "wheel": list(wheel_names)},
+                "state": names, "state_units": (("state",), state_units(table)),
+                "input": list(table.inputs), "wheel": list(wheel_names)},
         attrs={"route": route.name, "vehicle": p.name, "configuration": p.configuration,
                "roll": int(bool(p.roll)), "dt_s": summary["dt_s"]})
