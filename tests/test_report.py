@@ -300,7 +300,7 @@ def test_cli_calibrate_outside_the_predicted_band_is_bad_input(tmp_path):
                         str(meas), "--calibrate-at", "70"], capture_output=True, text=True,
                        timeout=120)
     assert r.returncode == 2 and r.stderr.count("\n") == 1
-    assert "calibrate_at: 70 Hz lies outside the predicted spectra" in r.stderr
+    assert "--calibrate-at: 70 Hz lies outside the predicted spectra" in r.stderr
     assert "Table 1" not in r.stderr and not (tmp_path / "o").exists()
 
 
