@@ -44,6 +44,7 @@ from ..units import FOOT
 from . import cli
 from ._common import (
     BadInput,
+    check_writable,
     echo_json,
     parse_values,
     quantity,
@@ -126,17 +127,15 @@ def stability_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file, 
         return _nonlinear_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file,
                               speeds, vary, plot_file, locus_file, ramp, rate, law_model,
                               amplitude, limit_cycles)
-    for opt, val in (("--rate", rate), ("--model", law_model), ("--amplitude", amplitude)):
+    for opt, val, applies in (("--rate", rate, "--ramp"),
+                              ("--model", law_model, "--ramp or --limit-cycles"),
+                              ("--amplitude", amplitude, "--ramp or --limit-cycles")):
         if val is not None:
-            raise BadInput(f"{opt}: applies to --ramp or --limit-cycles only, got {val!r} "
-                           "without either")
+            raise BadInput(f"{opt}: applies to {applies} only, got {val!r} without it")
     if len(vary) > 2:
         raise BadInput(f"--vary: give at most two (a map), got {len(vary)}")
-    from ..plotting import figure_format
-
     for path, opt in ((plot_file, "--plot"), (locus_file, "--root-locus")):
-        if path:
-            figure_format(path, name=opt)
+        _check_figure(path, opt)
     p = resolve_vehicle(params_file, preset_name, speed, ell)
     dof = int(dof)
     V = (_range(speeds, "--speeds", "speed", 200) if speeds is not None
@@ -289,18 +288,22 @@ def _airtrans_only(p, option: str) -> None:
 def _nonlinear_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file, speeds, vary,
                    plot_file, locus_file, ramp, rate, law_model, amplitude, limit_cycles):
     """``--ramp`` and ``--limit-cycles``: the nonlinear analyses of one vehicle."""
-    from ..plotting import figure_format
 
     if ramp is not None and limit_cycles:
         raise BadInput("--ramp: give --ramp or --limit-cycles, not both")
+    if click.get_current_context().meta.get(CONTACT_STATES):
+        raise BadInput("--contact-states: give --contact-states, --ramp or --limit-cycles, "
+                       "one at a time")
+    if int(dof) != 6:
+        raise BadInput(f"--dof: --ramp and --limit-cycles run the 6-DOF model only, got "
+                       f"{dof}")
     for opt, val in (("--vary", vary), ("--root-locus", locus_file)):
         if val:
             raise BadInput(f"{opt}: does not apply to --ramp or --limit-cycles, got {val!r}")
     law_model = "nonlinear" if law_model is None else str(law_model).strip()
     if law_model not in ("nonlinear", "linear"):
         raise BadInput(f"--model: must be nonlinear or linear, got {law_model!r}")
-    if plot_file:
-        figure_format(plot_file, name="--plot")
+    _check_figure(plot_file, "--plot")
     p = resolve_vehicle(params_file, preset_name, speed, ell)
     dof = int(dof)
     if ramp is not None:
@@ -314,11 +317,12 @@ def _nonlinear_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file,
         r = quantity("--rate", "5 km/h/s" if rate is None else rate, "acceleration")
         amp = 1e-4 if amplitude is None else quantity("--amplitude", amplitude, "length")
         _positive("--rate", r, "m/s^2")
-        _positive("--amplitude", amp, "m")
+        _amplitude(amp)
         try:
-            res = st.speed_ramp(p, v0, v1, r, model=law_model, dof=dof, amplitude=amp)
+            res = st.speed_ramp(p, v0, v1, r, model=law_model, dof=dof, amplitude=amp,
+                                progress=_Progress())
         except ParameterError as e:
-            raise BadInput(f"--ramp: {e}") from None
+            raise BadInput(_as_option(e, "--ramp")) from None
         if csv_file:
             header = ["t_s", "speed_m_s", "amplitude"] + [
                 f"mode_{f:.4g}_hz_amplitude" for f in res.frequency_hz]
@@ -348,11 +352,12 @@ def _nonlinear_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file,
         raise BadInput(f"--speeds: at most {MAX_CYCLE_SPEEDS} speeds for --limit-cycles, got "
                        f"{V.size}")
     amp = 5e-3 if amplitude is None else quantity("--amplitude", amplitude, "length")
-    _positive("--amplitude", amp, "m")
+    _amplitude(amp)
     try:
-        res = st.bifurcation_diagram(p, V, model=law_model, dof=dof, amplitude=amp)
+        res = st.bifurcation_diagram(p, V, model=law_model, dof=dof, amplitude=amp,
+                                     progress=_Progress())
     except ParameterError as e:
-        raise BadInput(f"--limit-cycles: {e}") from None
+        raise BadInput(_as_option(e, "--limit-cycles")) from None
     if csv_file:
         rows = res.rows()
         write_csv(csv_file, list(rows[0]), [list(r.values()) for r in rows])
@@ -386,6 +391,57 @@ def _given_range(option: str, given, values, unit: str) -> str:
     if given is None:
         return f"{option} (default) {span}"
     return f"{option} {' '.join(str(given).split())} ({span})"
+
+
+#: The option that each library parameter of the ramp and the limit cycles comes from.
+_OPTION_OF = {"ramp": "--ramp", "V": "--ramp", "rate": "--rate", "amplitude": "--amplitude",
+              "model": "--model", "dof": "--dof", "speeds": "--speeds"}
+
+
+def _as_option(e: ParameterError, default: str) -> str:
+    """The library's error as the option's: ``--rate: ...`` for the parameter
+    ``rate``; another parameter's (a vehicle law's) under ``default``."""
+    opt = _OPTION_OF.get(e.name)
+    if opt is None:
+        return f"{default}: {e}"
+    text = str(e)
+    return f"{opt}: {text[len(e.name) + 2:] if text.startswith(e.name + ': ') else text}"
+
+
+def _check_figure(path, option: str) -> None:
+    """Refuse a figure file before any work: an unknown image suffix, or a directory
+    that does not exist (exit 2, naming the option)."""
+    if path:
+        from ..errors import GuiderideError
+        from ..plotting import figure_format
+
+        figure_format(path, name=option)
+        try:
+            check_writable(path)
+        except GuiderideError as exc:
+            raise BadInput(f"{option}: {exc}") from None
+
+
+class _Progress:
+    """Progress lines on stderr (stdout stays the result), once the input is accepted
+    (a refusal stays one line); the first says that a first run compiles."""
+
+    def __init__(self):
+        self.first = True
+
+    def __call__(self, line: str) -> None:
+        if self.first:
+            line += " (a first run compiles the kernels: 1-3 min)"
+            self.first = False
+        click.echo(line, err=True)
+
+
+def _amplitude(value: float) -> None:
+    """``--amplitude``: finite, > 0 and below the bound of an unbounded motion."""
+    top = st.bifurcation.CEILING
+    if not (np.isfinite(value) and 0 < value < top):
+        raise BadInput(f"--amplitude: must be finite, > 0 and < {top:g} m (the bound of an "
+                       f"unbounded motion), got {value:g} m")
 
 
 def _positive(option: str, value: float, unit: str) -> None:

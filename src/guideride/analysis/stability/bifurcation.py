@@ -14,6 +14,10 @@ from ...vehicle.configurations import configuration_of
 from ...vehicle.parameters import VehicleParameters
 from .limit_cycles import Outcome, VehicleFlow, find_cycles
 
+#: The amplitude [m or rad] beyond which a motion counts as unbounded; the initial
+#: amplitude must be below it.
+CEILING = 1.0
+
 __all__ = ["BifurcationDiagram", "bifurcation_diagram"]
 
 
@@ -137,7 +141,7 @@ class BifurcationDiagram:
 def bifurcation_diagram(params: VehicleParameters, speeds, *, model: str = "nonlinear",
                         dof: int = 6, amplitude: float = 5e-3, n_starts: int = 3,
                         block: float = 5.0, max_time: float = 120.0,
-                        rtol: float = 1e-4) -> BifurcationDiagram:
+                        rtol: float = 1e-4, progress=None) -> BifurcationDiagram:
     """Limit cycles of a vehicle at each speed, by brute force and by continuation.
 
     Parameters
@@ -150,16 +154,20 @@ def bifurcation_diagram(params: VehicleParameters, speeds, *, model: str = "nonl
         [m/s], > 0, increasing.
     model : {"nonlinear", "linear"}
         The element laws.
-    dof : {6, 4}
-        Degrees of freedom (the AIRTRANS; a table has its own).
+    dof : {6}
+        Degrees of freedom: the AIRTRANS runs its 6-DOF model (4 is refused); a table
+        has its own.
     amplitude : float
-        The largest initial amplitude [m or rad] (of the section coordinate, in the
+        The largest initial amplitude [m or rad], > 0 and below the bound of an
+        unbounded motion, 1 m (of the section coordinate, in the
         shape of the least-damped mode of the linear laws); the set is ``n_starts`` values spaced
         geometrically down to ``amplitude / 100``.
     n_starts : int
         Number of initial amplitudes.
     block, max_time, rtol :
         As for :func:`find_cycles`.
+    progress : callable, optional
+        Called with one line of text before each speed of each sweep.
 
     Returns
     -------
@@ -177,17 +185,26 @@ def bifurcation_diagram(params: VehicleParameters, speeds, *, model: str = "nonl
         raise ParameterError("speeds", f"must be finite and > 0 m/s, got {V.tolist()}")
     if V.size > 1 and not np.all(np.diff(V) > 0):
         raise ParameterError("speeds", "must increase")
-    if not (np.isfinite(amplitude) and amplitude > 0):
-        raise ParameterError("amplitude", f"must be finite and > 0 m, got {amplitude!r}")
+    if not (np.isfinite(amplitude) and 0 < amplitude < CEILING):
+        raise ParameterError("amplitude", f"must be finite, > 0 and < {CEILING:g} m (the "
+                                          f"bound of an unbounded motion), got {amplitude!r}")
+    table = configuration_of(params) != "airtrans"
+    if not table and int(dof) != 6:
+        raise ParameterError("dof", f"the limit cycles run the 6-DOF model only, got {dof!r}")
     amps = amplitude * np.geomspace(1.0, 0.01, int(n_starts)) if n_starts > 1 else \
         np.array([float(amplitude)])
-    kw = dict(block=block, max_time=max_time, rtol=rtol, floor=1e-12, ceiling=1.0)
+    kw = dict(block=block, max_time=max_time, rtol=rtol, floor=1e-12, ceiling=CEILING)
     found, up, down = [], [None] * V.size, [None] * V.size
-    table = configuration_of(params) != "airtrans"
+
+    def say(sweep: str, i: int) -> None:
+        if progress is not None:
+            k = V.size - i if sweep == "down" else i + 1
+            progress(f"limit cycles: sweep {sweep}, speed {k} of {V.size} ({V[i]:.4g} m/s)")
     flows = [_flow(params.replace(V=float(v)), model, dof) for v in V]
     sec_name = None
     last = {"up": None, "down": None}
     for i, fl in enumerate(flows):
+        say("up", i)
         # the starts' shape and the section from the linear laws (the mode at a finite
         # amplitude: a regularized friction law is a stiff viscous damper at rest)
         shape, c = _flow(fl.params, "linear", dof).mode_shape()
@@ -210,6 +227,7 @@ def bifurcation_diagram(params: VehicleParameters, speeds, *, model: str = "nonl
         if i == V.size - 1 or last["down"] is None:
             down[i] = _best(found[i])
         else:
+            say("down", i)
             down[i] = find_cycles(flows[i], last["down"][:, None], section=sec,
                                   labels=["continued down"], **kw)[0]
         last["down"] = _carried(down[i])

@@ -89,6 +89,9 @@ MAX_RAMP_SECONDS = 600.0
 RELEVANT = 1e-3
 #: The default measurement window T_w [s].
 DEFAULT_WINDOW = 0.1
+#: The initial disturbance must be below this [m or rad] (the limit cycles' bound of an
+#: unbounded motion: no guideway vehicle's guidance moves a metre).
+MAX_AMPLITUDE = 1.0
 
 
 @dataclass(frozen=True)
@@ -289,7 +292,15 @@ def _match(prev_vec, vec) -> np.ndarray:
     return col[np.argsort(row)]
 
 
-def _airtrans_run(params, model, dof, edges, x, r, sgn, lo):
+def _say(progress, i: int, edges, r: float) -> None:
+    """One line of progress before segment ``i`` of the run."""
+    if progress is not None:
+        a, b = edges[i], edges[i + 1]
+        progress(f"speed ramp: segment {i + 1} of {len(edges) - 1}, {a:.4g} -> {b:.4g} m/s "
+                 f"({abs(b - a) / r:.3g} s of motion)")
+
+
+def _airtrans_run(params, model, dof, edges, x, r, sgn, lo, progress=None):
     """The AIRTRANS ramp: :func:`~guideride.analysis.timedomain.simulate` with a speed
     profile, segment by segment. Returns ``t`` (R,), ``V`` (R,), the states (R, nx, K)
     and the segments ``(v0, v1, dt)``."""
@@ -300,7 +311,8 @@ def _airtrans_run(params, model, dof, edges, x, r, sgn, lo):
     zero = WallProfiles(ZeroProfile(), ZeroProfile(), name="smooth")
     t_all, v_all, X_all, segs = [], [], [], []
     t_off = 0.0
-    for a, b in zip(edges[:-1], edges[1:], strict=True):
+    for i, (a, b) in enumerate(zip(edges[:-1], edges[1:], strict=True)):
+        _say(progress, i, edges, r)
         mdl = _model(params, a, model, dof)
         Ts = abs(b - a) / r
         s_end = abs(b * b - a * a) / (2 * r)
@@ -323,7 +335,7 @@ def _airtrans_run(params, model, dof, edges, x, r, sgn, lo):
     return np.concatenate(t_all), Vt, np.concatenate(X_all), segs
 
 
-def _table_run(plant, edges, x, r, sgn):
+def _table_run(plant, edges, x, r, sgn, progress=None):
     """A table layout's ramp: :meth:`~.table_flow.TablePlant.run` (the compiled RK4)
     with the speed ``V(t) = a + sgn r t`` at every stage, segment by segment (each
     with the step of its own speeds), each member (a column of ``x``) one run. Returns
@@ -334,7 +346,8 @@ def _table_run(plant, edges, x, r, sgn):
     K = x.shape[1]
     t_all, v_all, X_all, segs = [], [], [], []
     t_off = 0.0
-    for a, b in zip(edges[:-1], edges[1:], strict=True):
+    for i, (a, b) in enumerate(zip(edges[:-1], edges[1:], strict=True)):
+        _say(progress, i, edges, r)
         dt = nice_step(plant.step((a, b)))
         Ts = abs(b - a) / r
         m = max(1, int(math.ceil(Ts / dt - 1e-9)))
@@ -356,7 +369,8 @@ def _table_run(plant, edges, x, r, sgn):
 
 
 def speed_ramp(params: VehicleParameters, v_start, v_end, rate, *, model: str = "nonlinear",
-               dof: int = 6, amplitude=1e-4, window=None, grid: int = 400) -> RampResult:
+               dof: int = 6, amplitude=1e-4, window=None, grid: int = 400,
+               progress=None) -> RampResult:
     """Run a speed ramp on a straight guideway and find where the envelope grows.
 
     Parameters
@@ -370,16 +384,20 @@ def speed_ramp(params: VehicleParameters, v_start, v_end, rate, *, model: str = 
         Ramp rate [m/s^2] (``"5 km/h/s"``), > 0 (the sign follows start and end).
     model : {"nonlinear", "linear"}
         The element laws: the vehicle's (Part II), or every law at its slope.
-    dof : {6, 4}
-        Degrees of freedom (the AIRTRANS; a table has its own, and refuses 4).
+    dof : {6}
+        Degrees of freedom: the AIRTRANS runs its 6-DOF model (4 is refused: the
+        simulated states are those of the 6-DOF coordinates); a table has its own.
     amplitude : float or str
         The initial disturbance: each oscillatory mode of the start speed at this
-        largest displacement [m] (or rad). Default 0.1 mm.
+        largest displacement [m] (or rad), > 0 and < :data:`MAX_AMPLITUDE`. Default
+        0.1 mm.
     window : float or str, optional
         The measurement window ``T_w`` [s]; default :data:`DEFAULT_WINDOW`.
     grid : int
         Speeds at which the modes are computed along the ramp (each record uses the
         nearest).
+    progress : callable, optional
+        Called with one line of text before each segment of the run.
 
     Returns
     -------
@@ -389,8 +407,9 @@ def speed_ramp(params: VehicleParameters, v_start, v_end, rate, *, model: str = 
     ------
     ParameterError
         A speed not > 0, equal speeds, a rate not > 0, a ramp longer than
-        ``MAX_RAMP_SECONDS``, a window longer than half the ramp, an unknown model, a
-        table whose gains or rows depend on the speed otherwise than as ``1/V``.
+        ``MAX_RAMP_SECONDS``, a ramp shorter than twice the window, an amplitude not in
+        (0, ``MAX_AMPLITUDE``), ``dof=4``, an unknown model, a table whose gains or rows
+        depend on the speed otherwise than as ``1/V``.
 
     Examples
     --------
@@ -424,8 +443,18 @@ def speed_ramp(params: VehicleParameters, v_start, v_end, rate, *, model: str = 
                                      f"{T:.4g} s, more than {MAX_RAMP_SECONDS:g} s: use a "
                                      "larger rate or a shorter ramp")
     amp = to_si("amplitude", amplitude, "length")
-    if not (np.isfinite(amp) and amp > 0):
-        raise ParameterError("amplitude", f"must be finite and > 0 m, got {amp:g}")
+    if not (np.isfinite(amp) and 0 < amp < MAX_AMPLITUDE):
+        raise ParameterError("amplitude", f"must be finite, > 0 and < {MAX_AMPLITUDE:g} m, "
+                                          f"got {amp:g} m")
+    Tw = DEFAULT_WINDOW if window is None else to_si("window", window, "time")
+    if not (np.isfinite(Tw) and Tw > 0):
+        raise ParameterError("window", f"must be finite and > 0 s, got {Tw:g} s")
+    if Tw > 0.5 * T:
+        raise ParameterError("ramp", f"the ramp {v0:g} -> {v1:g} m/s at {r:g} m/s^2 lasts "
+                                     f"{T:.3g} s, less than twice the growth rate's window "
+                                     f"of {Tw:g} s: use a wider ramp or a smaller rate")
+    if configuration_of(params) == "airtrans" and int(dof) != 6:
+        raise ParameterError("dof", f"the speed ramp runs the 6-DOF model only, got {dof!r}")
     sgn = 1.0 if v1 > v0 else -1.0
     lo, hi = min(v0, v1), max(v0, v1)
     plant = None
@@ -442,6 +471,9 @@ def speed_ramp(params: VehicleParameters, v_start, v_end, rate, *, model: str = 
         def modes_at(V, oscillatory=True):
             return _modes(_model(params, V, model, dof), oscillatory)
 
+    if progress is not None:
+        progress(f"speed ramp: {v0:.4g} -> {v1:.4g} m/s at {r:.4g} m/s^2, {T:.3g} s of "
+                 "motion: the modes along it")
     # the modes along the ramp, followed by their shapes
     Vg = np.linspace(v0, v1, int(grid))
     lam0, vec0, W0 = modes_at(v0)
@@ -467,10 +499,6 @@ def speed_ramp(params: VehicleParameters, v_start, v_end, rate, *, model: str = 
     kint = np.concatenate([np.zeros((1, K)),
                            np.cumsum(0.5 * (kappa[1:] + kappa[:-1]) * np.diff(Vg)[:, None],
                                      axis=0)])
-    Tw = DEFAULT_WINDOW if window is None else to_si("window", window, "time")
-    if not (np.isfinite(Tw) and 0 < Tw <= 0.5 * T):
-        raise ParameterError("window", f"must be > 0 s and at most half the ramp "
-                                       f"({0.5 * T:.4g} s), got {Tw:g} s")
 
     # the run, in segments of at most a factor 2 in speed; one member per mode, each
     # started in its own mode, so that the modes' envelopes do not feed one another
@@ -478,11 +506,12 @@ def speed_ramp(params: VehicleParameters, v_start, v_end, rate, *, model: str = 
     edges = v0 * (v1 / v0) ** (np.arange(nseg + 1) / nseg)
     x = np.stack([amp * np.real(vec0[:, k]) for k in range(K)], axis=1)
     if plant is None:
-        t, Vt, X, segs = _airtrans_run(params, model, dof, edges, x, r, sgn, lo)
+        t, Vt, X, segs = _airtrans_run(params, model, dof, edges, x, r, sgn, lo,
+                                      progress)
     else:  # about the straight-guideway equilibrium (0 for a symmetric layout; at rest
         # the 1/V terms multiply zero rates, so it does not change along the ramp)
         x_eq = plant.equilibrium(v0)
-        t, Vt, X, segs = _table_run(plant, edges, x + x_eq[:, None], r, sgn)
+        t, Vt, X, segs = _table_run(plant, edges, x + x_eq[:, None], r, sgn, progress)
         X = X - x_eq[None, :, None]
     # each member's own mode, projected with the modes of the nearest grid speed
     gi = np.clip(np.rint((Vt - v0) / (v1 - v0) * (Vg.size - 1)).astype(int), 0, Vg.size - 1)
