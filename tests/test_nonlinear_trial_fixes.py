@@ -6,6 +6,7 @@ from __future__ import annotations
 
 import json
 
+import numpy as np
 import pytest
 from cli_helpers import bad, run
 
@@ -103,3 +104,18 @@ def test_limit_cycles_show_progress_per_speed(capsys):
     assert "limit cycles: sweep up, speed 2 of 2 (3 m/s)" in err
     # (the sweep down at an equilibrium reuses the starts' outcome: nothing to run)
     assert "2.8 m/s: up equilibrium" in out
+
+
+@pytest.mark.parametrize(("section", "unit"), [("theta_r", "rad"), ("psi_1", "rad"),
+                                                ("phi_c", "rad"), ("y", "m"), ("x_f", "m")])
+def test_the_cycles_text_gives_the_amplitude_its_unit(section, unit):
+    # '--limit-cycles' printed 'cycle 0.0246 (theta_r)': a number without its unit
+    from guideride.analysis.stability.bifurcation import BifurcationDiagram
+    from guideride.analysis.stability.limit_cycles import find_cycles, rayleigh
+
+    o = find_cycles(rayleigh(0.1), np.array([[0.5], [0.0]]), block=30.0)[0]
+    assert o.kind == "cycle"
+    bd = BifurcationDiagram(np.array([1.0]), [[o]], [o], [o], (section, section + "'"),
+                            {"section": section})
+    line = bd.summary_lines()[0]
+    assert f"up cycle {o.amplitude[0]:.3g} {unit} ({section})" in line, line

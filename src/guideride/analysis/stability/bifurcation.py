@@ -17,6 +17,8 @@ from .limit_cycles import Outcome, VehicleFlow, find_cycles
 #: The amplitude [m or rad] beyond which a motion counts as unbounded; the initial
 #: amplitude must be below it.
 CEILING = 1.0
+#: The coordinates whose names start so are angles [rad]; the others lengths [m].
+ANGLE_PREFIX = ("psi", "theta", "phi")
 
 __all__ = ["BifurcationDiagram", "bifurcation_diagram"]
 
@@ -107,13 +109,14 @@ class BifurcationDiagram:
 
     def summary_lines(self) -> list[str]:
         c = self.names.index(self.meta["section"])
+        unit = "rad" if self.meta["section"].startswith(ANGLE_PREFIX) else "m"
         out = []
         for V, u, d in zip(self.speeds, self.up, self.down, strict=True):
             def one(o):
                 if o.cycle is None:
                     return f"{o.kind}"
                 cy = o.cycle
-                return (f"cycle {o.amplitude[c]:.3g} ({self.meta['section']}), "
+                return (f"cycle {o.amplitude[c]:.3g} {unit} ({self.meta['section']}), "
                         f"{1 / cy.period:.4g} Hz, |mu| {abs(cy.largest_multiplier):.4f}, "
                         f"passenger {cy.extras.get('passenger_m_s2', float('nan')):.3g} "
                         "m/s^2")
