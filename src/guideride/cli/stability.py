@@ -295,8 +295,8 @@ def _nonlinear_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file,
         raise BadInput("--contact-states: give --contact-states, --ramp or --limit-cycles, "
                        "one at a time")
     if int(dof) != 6:
-        raise BadInput(f"--dof: --ramp and --limit-cycles run the 6-DOF model only, got "
-                       f"{dof}")
+        raise BadInput(f"--dof: --ramp and --limit-cycles run the 6-DOF model (a layout "
+                       f"its own), not the 4-DOF one, got {dof}")
     for opt, val in (("--vary", vary), ("--root-locus", locus_file)):
         if val:
             raise BadInput(f"{opt}: does not apply to --ramp or --limit-cycles, got {val!r}")
