@@ -119,3 +119,26 @@ def test_the_cycles_text_gives_the_amplitude_its_unit(section, unit):
                             {"section": section})
     line = bd.summary_lines()[0]
     assert f"up cycle {o.amplitude[0]:.3g} {unit} ({section})" in line, line
+
+
+@pytest.mark.parametrize(("text", "si"), [("20 mrad", 0.02), ("5 mm", 0.005),
+                                          ("0.5 deg", 0.5 * np.pi / 180), ("0.003", 0.003)])
+def test_the_amplitude_takes_an_angle_as_well_as_a_length(capsys, monkeypatch, text, si):
+    # the preset's displaced coordinate is the guidebar yaw, an angle: '20 mrad' was
+    # refused as "must be a length"
+    from guideride.analysis import stability as st
+
+    seen = {}
+
+    def fake(params, speeds, **kw):
+        seen.update(kw)
+        raise ParameterError("amplitude", "stop here")
+
+    monkeypatch.setattr(st, "bifurcation_diagram", fake)
+    bad(capsys, "stability", *CYCLES, "--amplitude", text)
+    assert seen["amplitude"] == pytest.approx(si)
+
+
+def test_an_amplitude_neither_length_nor_angle_names_both(capsys):
+    err = bad(capsys, "stability", *CYCLES, "--amplitude", "1 kg")
+    assert "--amplitude" in err and "length or an angle" in err

@@ -113,8 +113,10 @@ def _modes(tr: st.EigenTrack) -> list[dict]:
 @click.option("--model", "law_model", default=None,
               help="The ramp's or limit cycles' laws: nonlinear (default) or linear.")
 @click.option("--amplitude", "amplitude", default=None,
-              help="The initial disturbance of each mode (units allowed, bare m; "
-                   "ramp default 0.1 mm; limit cycles: the largest of the set, default 5 mm).")
+              help="The initial disturbance: each mode's largest displacement, a length "
+                   "or an angle as that coordinate is ('5 mm', '20 mrad'; bare: m or rad), "
+                   "< 1 m; ramp default 1e-4, limit cycles the largest of the set, "
+                   "default 5e-3 (5 mrad of the preset's guidebar yaw).")
 @click.option("--limit-cycles", "limit_cycles", is_flag=True, default=False,
               help="The limit cycles at each speed of --speeds LO:HI:N (both sweep "
                    "directions) and their Floquet multipliers.")
@@ -315,7 +317,7 @@ def _nonlinear_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file,
             raise BadInput(f"--ramp: expected START:END (two speeds), got {ramp!r}")
         v0, v1 = (quantity("--ramp", t, "speed") for t in parts)
         r = quantity("--rate", "5 km/h/s" if rate is None else rate, "acceleration")
-        amp = 1e-4 if amplitude is None else quantity("--amplitude", amplitude, "length")
+        amp = 1e-4 if amplitude is None else _amplitude_of(amplitude)
         _positive("--rate", r, "m/s^2")
         _amplitude(amp)
         try:
@@ -351,7 +353,7 @@ def _nonlinear_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file,
     if V.size > MAX_CYCLE_SPEEDS:
         raise BadInput(f"--speeds: at most {MAX_CYCLE_SPEEDS} speeds for --limit-cycles, got "
                        f"{V.size}")
-    amp = 5e-3 if amplitude is None else quantity("--amplitude", amplitude, "length")
+    amp = 5e-3 if amplitude is None else _amplitude_of(amplitude)
     _amplitude(amp)
     try:
         res = st.bifurcation_diagram(p, V, model=law_model, dof=dof, amplitude=amp,
@@ -436,12 +438,29 @@ class _Progress:
         click.echo(line, err=True)
 
 
+def _amplitude_of(text) -> float:
+    """``--amplitude`` in SI: a length [m] or an angle [rad], the unit of the coordinate
+    it is the largest displacement of (the preset's section ``theta_f`` or ``theta_r`` is
+    an angle); a bare number is SI, either."""
+    from ..errors import UnitError
+
+    try:
+        return quantity("--amplitude", text, "length")
+    except UnitError:
+        try:
+            return quantity("--amplitude", text, "angle")
+        except UnitError:
+            raise BadInput(f"--amplitude: must be a length or an angle (the displaced "
+                           f"coordinate's unit, m or rad: e.g. '5 mm', '20 mrad', "
+                           f"'1 deg'), got {text!r}") from None
+
+
 def _amplitude(value: float) -> None:
     """``--amplitude``: finite, > 0 and below the bound of an unbounded motion."""
     top = st.bifurcation.CEILING
     if not (np.isfinite(value) and 0 < value < top):
-        raise BadInput(f"--amplitude: must be finite, > 0 and < {top:g} m (the bound of an "
-                       f"unbounded motion), got {value:g} m")
+        raise BadInput(f"--amplitude: must be finite, > 0 and < {top:g} m or rad (the bound "
+                       f"of an unbounded motion), got {value:g} (SI: m or rad)")
 
 
 def _positive(option: str, value: float, unit: str) -> None:
