@@ -142,3 +142,29 @@ def test_the_amplitude_takes_an_angle_as_well_as_a_length(capsys, monkeypatch, t
 def test_an_amplitude_neither_length_nor_angle_names_both(capsys):
     err = bad(capsys, "stability", *CYCLES, "--amplitude", "1 kg")
     assert "--amplitude" in err and "length or an angle" in err
+
+
+def test_the_bifurcation_diagram_does_not_draw_an_unbounded_motion_at_rest():
+    # the sweeps were drawn at 0 for every speed without a cycle: the preset's linear
+    # tyres, unbounded across the band, looked like a vehicle at rest
+    from guideride.analysis.stability.bifurcation import BifurcationDiagram
+    from guideride.analysis.stability.limit_cycles import Outcome, find_cycles, rayleigh
+    from guideride.plotting import plot_bifurcation
+
+    cyc = find_cycles(rayleigh(0.1), np.array([[0.5], [0.0]]), block=30.0)[0]
+    far = Outcome("unbounded", np.array([2.0, 2.0]), 5.0, "amplitude 0.1", np.zeros(2))
+    rest = Outcome("equilibrium", np.array([1e-9, 1e-9]), 5.0, "amplitude 0.1", np.zeros(2))
+    row = [far, cyc, rest]
+    bd = BifurcationDiagram(np.array([1.0, 2.0, 3.0]), [[o] for o in row], row, row,
+                            ("theta_r", "theta_r'"), {"section": "theta_r", "vehicle": "v",
+                                                      "model": "nonlinear"})
+    fig = plot_bifurcation(bd)
+    ax = fig.axes[0]
+    up = next(ln for ln in ax.get_lines() if ln.get_label() == "sweep up")
+    y = np.asarray(up.get_ydata(), dtype=float)
+    assert np.isnan(y[0]) and y[1] == pytest.approx(cyc.amplitude[0]) and y[2] == 0.0
+    assert any(ln.get_label().startswith("unbounded") for ln in ax.get_lines())
+    assert ax.get_ylabel().endswith("[rad]")
+    import matplotlib.pyplot as plt
+
+    plt.close(fig)

@@ -200,11 +200,26 @@ def plot_bifurcation(diagram, path=None):
             if o.kind == "cycle":
                 ax.plot(V, o.amplitude[c], "o", ms=4, mfc="none",
                         color="k" if o.cycle.stable else "tab:red")
+    # a cycle at its amplitude, an equilibrium at 0; an unbounded or unsettled motion has
+    # no steady amplitude: a gap in the line, and a mark (x unbounded at the top, a
+    # hollow square at its last amplitude if unsettled), never a 0 that reads as "at rest"
+    marked = set()
     for lst, mk, lab in ((diagram.up, "^-", "sweep up"), (diagram.down, "v--", "sweep down")):
-        ax.plot(diagram.speeds, [o.amplitude[c] if o.kind == "cycle" else 0.0 for o in lst],
+        ax.plot(diagram.speeds, [o.amplitude[c] if o.kind == "cycle" else
+                                 0.0 if o.kind == "equilibrium" else np.nan for o in lst],
                 mk, ms=4, lw=0.9, label=lab)
+        for V, o in zip(diagram.speeds, lst, strict=True):
+            if o.kind == "unbounded":
+                ax.plot(V, 0.98, "x", color="tab:red", transform=ax.get_xaxis_transform(),
+                        label=None if "u" in marked else "unbounded (beyond 1 m or 1 rad)")
+                marked.add("u")
+            elif o.kind == "unsettled":
+                ax.plot(V, o.amplitude[c], "s", ms=5, mfc="none", color="tab:gray",
+                        label=None if "s" in marked else "unsettled (last amplitude)")
+                marked.add("s")
+    unit = "rad" if sec.startswith(("psi", "theta", "phi")) else "m"
     ax.set_xlabel("speed [m/s]")
-    ax.set_ylabel(f"limit-cycle amplitude of {sec} [m or rad]")
+    ax.set_ylabel(f"limit-cycle amplitude of {sec} [{unit}]")
     ax.set_title(f"{diagram.meta.get('vehicle')}: limit cycles ({diagram.meta.get('model')} "
                  "laws)")
     ax.legend(fontsize=8)
