@@ -168,3 +168,16 @@ def test_the_bifurcation_diagram_does_not_draw_an_unbounded_motion_at_rest():
     import matplotlib.pyplot as plt
 
     plt.close(fig)
+
+
+@pytest.mark.parametrize("argv", [
+    ["--contact-states", "--speeds", "1e-300:1:3"],
+    ["--contact-states", "--speeds", "1:1e300:3"],
+    ["--speeds", "1e-12,1"],
+    ["--limit-cycles", "--speeds", "1e300:1e301:3"],
+])
+def test_speeds_the_model_cannot_compute_are_named_as_speeds(capsys, argv):
+    # the message named the library's 'V' (or '--limit-cycles: V'), not the option
+    err = bad(capsys, "stability", *argv)
+    assert err.startswith("guideride: error: --speeds: "), err
+    assert "outside what the model can compute with" in err

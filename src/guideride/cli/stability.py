@@ -144,6 +144,7 @@ def stability_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file, 
          else np.linspace(0.5, 100.0, 200) * FOOT)
     if V[0] <= 0:
         raise ParameterError("--speeds", f"the speeds must be > 0 m/s, got {V[0]:g}")
+    _computable(V)
     if click.get_current_context().meta.get(CONTACT_STATES):
         return _contact_states(p, V, dof, as_json, vary, csv_file, plot_file, locus_file)
     axes = [_vary_axis(t) for t in vary]
@@ -350,6 +351,7 @@ def _nonlinear_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file,
     V = _range(speeds, "--speeds", "speed", 11)
     if V[0] <= 0:
         raise BadInput(f"--speeds: the speeds must be > 0 m/s, got {V[0]:g}")
+    _computable(V)
     if V.size > MAX_CYCLE_SPEEDS:
         raise BadInput(f"--speeds: at most {MAX_CYCLE_SPEEDS} speeds for --limit-cycles, got "
                        f"{V.size}")
@@ -408,6 +410,17 @@ def _as_option(e: ParameterError, default: str) -> str:
         return f"{default}: {e}"
     text = str(e)
     return f"{opt}: {text[len(e.name) + 2:] if text.startswith(e.name + ': ') else text}"
+
+
+def _computable(V) -> None:
+    """``--speeds`` inside the range the model computes with (the vehicle keys' range,
+    :data:`guideride.vehicle.keys.SI_RANGE`), named as the option (it was ``V: ...``)."""
+    from ..vehicle.keys import SI_RANGE
+
+    out = V[(V < SI_RANGE[0]) | (V > SI_RANGE[1])]
+    if out.size:
+        raise BadInput(f"--speeds: {out[0]:.6g} m/s is outside what the model can compute "
+                       f"with ({SI_RANGE[0]:g} to {SI_RANGE[1]:g} m/s)")
 
 
 def _check_figure(path, option: str) -> None:
