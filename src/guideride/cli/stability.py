@@ -44,6 +44,7 @@ from ..units import FOOT
 from . import cli
 from ._common import (
     BadInput,
+    check_writable,
     echo_json,
     parse_values,
     quantity,
@@ -112,8 +113,10 @@ def _modes(tr: st.EigenTrack) -> list[dict]:
 @click.option("--model", "law_model", default=None,
               help="The ramp's or limit cycles' laws: nonlinear (default) or linear.")
 @click.option("--amplitude", "amplitude", default=None,
-              help="The initial disturbance of each mode (units allowed, bare m; "
-                   "ramp default 0.1 mm; limit cycles: the largest of the set, default 5 mm).")
+              help="The initial disturbance: each mode's largest displacement, a length "
+                   "or an angle as that coordinate is ('5 mm', '20 mrad'; bare: m or rad), "
+                   "< 1 m; ramp default 1e-4, limit cycles the largest of the set, "
+                   "default 5e-3 (5 mrad of the preset's guidebar yaw).")
 @click.option("--limit-cycles", "limit_cycles", is_flag=True, default=False,
               help="The limit cycles at each speed of --speeds LO:HI:N (both sweep "
                    "directions) and their Floquet multipliers.")
@@ -126,23 +129,22 @@ def stability_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file, 
         return _nonlinear_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file,
                               speeds, vary, plot_file, locus_file, ramp, rate, law_model,
                               amplitude, limit_cycles)
-    for opt, val in (("--rate", rate), ("--model", law_model), ("--amplitude", amplitude)):
+    for opt, val, applies in (("--rate", rate, "--ramp"),
+                              ("--model", law_model, "--ramp or --limit-cycles"),
+                              ("--amplitude", amplitude, "--ramp or --limit-cycles")):
         if val is not None:
-            raise BadInput(f"{opt}: applies to --ramp or --limit-cycles only, got {val!r} "
-                           "without either")
+            raise BadInput(f"{opt}: applies to {applies} only, got {val!r} without it")
     if len(vary) > 2:
         raise BadInput(f"--vary: give at most two (a map), got {len(vary)}")
-    from ..plotting import figure_format
-
     for path, opt in ((plot_file, "--plot"), (locus_file, "--root-locus")):
-        if path:
-            figure_format(path, name=opt)
+        _check_figure(path, opt)
     p = resolve_vehicle(params_file, preset_name, speed, ell)
     dof = int(dof)
     V = (_range(speeds, "--speeds", "speed", 200) if speeds is not None
          else np.linspace(0.5, 100.0, 200) * FOOT)
     if V[0] <= 0:
         raise ParameterError("--speeds", f"the speeds must be > 0 m/s, got {V[0]:g}")
+    _computable(V)
     if click.get_current_context().meta.get(CONTACT_STATES):
         return _contact_states(p, V, dof, as_json, vary, csv_file, plot_file, locus_file)
     axes = [_vary_axis(t) for t in vary]
@@ -289,18 +291,22 @@ def _airtrans_only(p, option: str) -> None:
 def _nonlinear_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file, speeds, vary,
                    plot_file, locus_file, ramp, rate, law_model, amplitude, limit_cycles):
     """``--ramp`` and ``--limit-cycles``: the nonlinear analyses of one vehicle."""
-    from ..plotting import figure_format
 
     if ramp is not None and limit_cycles:
         raise BadInput("--ramp: give --ramp or --limit-cycles, not both")
+    if click.get_current_context().meta.get(CONTACT_STATES):
+        raise BadInput("--contact-states: give --contact-states, --ramp or --limit-cycles, "
+                       "one at a time")
+    if int(dof) != 6:
+        raise BadInput(f"--dof: --ramp and --limit-cycles run the 6-DOF model (a layout "
+                       f"its own), not the 4-DOF one, got {dof}")
     for opt, val in (("--vary", vary), ("--root-locus", locus_file)):
         if val:
             raise BadInput(f"{opt}: does not apply to --ramp or --limit-cycles, got {val!r}")
     law_model = "nonlinear" if law_model is None else str(law_model).strip()
     if law_model not in ("nonlinear", "linear"):
         raise BadInput(f"--model: must be nonlinear or linear, got {law_model!r}")
-    if plot_file:
-        figure_format(plot_file, name="--plot")
+    _check_figure(plot_file, "--plot")
     p = resolve_vehicle(params_file, preset_name, speed, ell)
     dof = int(dof)
     if ramp is not None:
@@ -312,13 +318,14 @@ def _nonlinear_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file,
             raise BadInput(f"--ramp: expected START:END (two speeds), got {ramp!r}")
         v0, v1 = (quantity("--ramp", t, "speed") for t in parts)
         r = quantity("--rate", "5 km/h/s" if rate is None else rate, "acceleration")
-        amp = 1e-4 if amplitude is None else quantity("--amplitude", amplitude, "length")
+        amp = 1e-4 if amplitude is None else _amplitude_of(amplitude)
         _positive("--rate", r, "m/s^2")
-        _positive("--amplitude", amp, "m")
+        _amplitude(amp)
         try:
-            res = st.speed_ramp(p, v0, v1, r, model=law_model, dof=dof, amplitude=amp)
+            res = st.speed_ramp(p, v0, v1, r, model=law_model, dof=dof, amplitude=amp,
+                                progress=_Progress())
         except ParameterError as e:
-            raise BadInput(f"--ramp: {e}") from None
+            raise BadInput(_as_option(e, "--ramp")) from None
         if csv_file:
             header = ["t_s", "speed_m_s", "amplitude"] + [
                 f"mode_{f:.4g}_hz_amplitude" for f in res.frequency_hz]
@@ -344,15 +351,17 @@ def _nonlinear_cmd(params_file, preset_name, speed, ell, dof, as_json, csv_file,
     V = _range(speeds, "--speeds", "speed", 11)
     if V[0] <= 0:
         raise BadInput(f"--speeds: the speeds must be > 0 m/s, got {V[0]:g}")
+    _computable(V)
     if V.size > MAX_CYCLE_SPEEDS:
         raise BadInput(f"--speeds: at most {MAX_CYCLE_SPEEDS} speeds for --limit-cycles, got "
                        f"{V.size}")
-    amp = 5e-3 if amplitude is None else quantity("--amplitude", amplitude, "length")
-    _positive("--amplitude", amp, "m")
+    amp = 5e-3 if amplitude is None else _amplitude_of(amplitude)
+    _amplitude(amp)
     try:
-        res = st.bifurcation_diagram(p, V, model=law_model, dof=dof, amplitude=amp)
+        res = st.bifurcation_diagram(p, V, model=law_model, dof=dof, amplitude=amp,
+                                     progress=_Progress())
     except ParameterError as e:
-        raise BadInput(f"--limit-cycles: {e}") from None
+        raise BadInput(_as_option(e, "--limit-cycles")) from None
     if csv_file:
         rows = res.rows()
         write_csv(csv_file, list(rows[0]), [list(r.values()) for r in rows])
@@ -386,6 +395,85 @@ def _given_range(option: str, given, values, unit: str) -> str:
     if given is None:
         return f"{option} (default) {span}"
     return f"{option} {' '.join(str(given).split())} ({span})"
+
+
+#: The option that each library parameter of the ramp and the limit cycles comes from.
+_OPTION_OF = {"ramp": "--ramp", "V": "--ramp", "rate": "--rate", "amplitude": "--amplitude",
+              "model": "--model", "dof": "--dof", "speeds": "--speeds"}
+
+
+def _as_option(e: ParameterError, default: str) -> str:
+    """The library's error as the option's: ``--rate: ...`` for the parameter
+    ``rate``; another parameter's (a vehicle law's) under ``default``."""
+    opt = _OPTION_OF.get(e.name)
+    if opt is None:
+        return f"{default}: {e}"
+    text = str(e)
+    return f"{opt}: {text[len(e.name) + 2:] if text.startswith(e.name + ': ') else text}"
+
+
+def _computable(V) -> None:
+    """``--speeds`` inside the range the model computes with (the vehicle keys' range,
+    :data:`guideride.vehicle.keys.SI_RANGE`), named as the option (it was ``V: ...``)."""
+    from ..vehicle.keys import SI_RANGE
+
+    out = V[(V < SI_RANGE[0]) | (V > SI_RANGE[1])]
+    if out.size:
+        raise BadInput(f"--speeds: {out[0]:.6g} m/s is outside what the model can compute "
+                       f"with ({SI_RANGE[0]:g} to {SI_RANGE[1]:g} m/s)")
+
+
+def _check_figure(path, option: str) -> None:
+    """Refuse a figure file before any work: an unknown image suffix, or a directory
+    that does not exist (exit 2, naming the option)."""
+    if path:
+        from ..errors import GuiderideError
+        from ..plotting import figure_format
+
+        figure_format(path, name=option)
+        try:
+            check_writable(path)
+        except GuiderideError as exc:
+            raise BadInput(f"{option}: {exc}") from None
+
+
+class _Progress:
+    """Progress lines on stderr (stdout stays the result), once the input is accepted
+    (a refusal stays one line); the first says that a first run compiles."""
+
+    def __init__(self):
+        self.first = True
+
+    def __call__(self, line: str) -> None:
+        if self.first:
+            line += " (a first run compiles the kernels: 1-3 min)"
+            self.first = False
+        click.echo(line, err=True)
+
+
+def _amplitude_of(text) -> float:
+    """``--amplitude`` in SI: a length [m] or an angle [rad], the unit of the coordinate
+    it is the largest displacement of (the preset's section ``theta_f`` or ``theta_r`` is
+    an angle); a bare number is SI, either."""
+    from ..errors import UnitError
+
+    try:
+        return quantity("--amplitude", text, "length")
+    except UnitError:
+        try:
+            return quantity("--amplitude", text, "angle")
+        except UnitError:
+            raise BadInput(f"--amplitude: must be a length or an angle (the displaced "
+                           f"coordinate's unit, m or rad: e.g. '5 mm', '20 mrad', "
+                           f"'1 deg'), got {text!r}") from None
+
+
+def _amplitude(value: float) -> None:
+    """``--amplitude``: finite, > 0 and below the bound of an unbounded motion."""
+    top = st.bifurcation.CEILING
+    if not (np.isfinite(value) and 0 < value < top):
+        raise BadInput(f"--amplitude: must be finite, > 0 and < {top:g} m or rad (the bound "
+                       f"of an unbounded motion), got {value:g} (SI: m or rad)")
 
 
 def _positive(option: str, value: float, unit: str) -> None:
