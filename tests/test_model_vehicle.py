@@ -319,3 +319,15 @@ def test_the_steady_roll_is_the_roll_coordinate_of_any_name():
     assert "body_roll" in v.table.coordinates and v.roll
     a, b = steady_state(generic_bogie_side(), 100.0), steady_state(v, 100.0)
     assert b.roll == pytest.approx(a.roll, rel=1e-9) and b.roll < 0
+
+
+def test_a_model_file_given_as_a_vehicle_file_says_how_to_use_it(capsys):
+    # it said "unknown table or key 'parameters'", listing the vehicle file's keys
+    from pathlib import Path
+
+    from cli_helpers import bad
+
+    model = Path(__file__).resolve().parent.parent / "examples" / "beam-car.toml"
+    err = bad(capsys, "stability", "--params", str(model))
+    assert "this is a model file" in err and 'model = "beam-car.toml"' in err, err
+    assert "unknown table or key" not in err

@@ -435,6 +435,13 @@ def loads_parameters(text: str, *, source: str = "<string>") -> VehicleParameter
         data = tomllib.loads(text)
     except tomllib.TOMLDecodeError as exc:
         raise ParameterFileError(f"{source}: not valid TOML ({exc})") from None
+    if "element" in data and "coordinate" in data and not isinstance(data.get("model"), str):
+        name = Path(source).name if not source.startswith("<") else "FILE"
+        raise ParameterFileError(
+            f"{source}: this is a model file (it has [[coordinate]] and [[element]] "
+            f"tables), not a vehicle file; write a vehicle file holding "
+            f"model = \"{name}\" (and a [vehicle] table for any changed parameters), "
+            f"or read it with guideride vehicle --model {source}")
     for key in data:
         if key not in _TOP_KEYS and key not in extra_tables():
             allowed = [*_TOP_KEYS, *extra_tables()]
