@@ -77,7 +77,8 @@ from pathlib import Path
 from guideride.guideway import loads_route, run_route
 route_text, length = sys.argv[1], sys.argv[2]
 tmp = Path(tempfile.mkdtemp(prefix="guideride-bench-"))
-run_route(loads_route(route_text.format(L="5 m")), netcdf=tmp / "w.nc")  # loads the kernels
+# loads the kernels: a full chunk of steps (60 m), so the unrolled one too
+run_route(loads_route(route_text.format(L="60 m")), netcdf=tmp / "w.nc")
 route = loads_route(route_text.format(L=length))
 # the compiled RK4's own time: every version's run_route calls simulate._k.rk4 per chunk
 import guideride.guideway.simulate as _S
