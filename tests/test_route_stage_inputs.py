@@ -162,3 +162,44 @@ def test_a_run_with_compiled_stage_inputs_writes_the_same_records(tmp_path, monk
     assert a.sizes["time"] > 100
     for v in ("a_lat", "F_wheel", "x_m", "psi", "theta_f", "slip_f", "u", "V", "s"):
         assert _same(a[v].values, b[v].values), v
+
+
+ROUGH_CURVE = FEATURES.split("[[feature]]")[0].replace('"45 m"', '"15 m"') + '''
+[[section]]
+type = "spiral"
+length = "10 m"
+[[section]]
+type = "arc"
+radius = "60 m"
+direction = "left"
+length = "20 m"
+roughness = { left = "airtrans-800ft", right = "airtrans-800ft" }
+'''
+
+
+@pytest.mark.parametrize("text", ["rough", "rough_curve"])
+def test_shared_step_ends_are_the_three_stage_inputs_bitwise(text):
+    """Walls of roughness only: each step's end inputs are the next step's start ones,
+    computed once; the stage inputs are those of three points per step, bit for bit
+    (varying speed, a station stop, lagged tyres, and on the curve the path's terms)."""
+    route = loads_route(FEATURES.split("[[feature]]")[0] if text == "rough" else ROUGH_CURVE)
+    cm, wp, kin, d1, path = _setup(route)
+    assert (path is None) == (text == "rough")
+    st = S._Stager(cm, wp, kin, d1, path)
+    assert st.shared_ends
+    calls = []
+    real = st._shared
+    st._shared = lambda *a: calls.append(1) or real(*a)
+    for ta, tm, tb in _chunks(cm, wp, kin, d1):
+        got = st.steps(ta, tm, tb)
+        st.shared_ends = False
+        ref = st.steps(ta, tm, tb)
+        st.shared_ends = True
+        for a, b in zip(got, ref, strict=True):
+            assert _same(a, b)
+    assert len(calls) > 1
+
+
+def test_walls_with_steps_evaluate_each_stage():
+    cm, wp, kin, d1, path = _setup(loads_route(FEATURES))
+    assert not S._Stager(cm, wp, kin, d1, path).shared_ends

@@ -347,6 +347,10 @@ class _Stager:
         self.K = KS
         self.walls = (KS.compile_wall(wp.left), KS.compile_wall(wp.right))
         self.compiled = all(w is not None for w in self.walls)
+        # walls of roughness and bumps only have no left limit that differs from the
+        # right one: a step's end is then the next step's start, its inputs computed once
+        self.shared_ends = self.compiled and all(
+            bool(np.isin(w[0], (KS.ZERO, KS.SAMPLED, KS.BUMP)).all()) for w in self.walls)
         self._snap = (None, None)
         self.kin_arrays = tuple(np.ascontiguousarray(a, dtype=float) for a in
                                 (kin.t0, kin.p0, kin.v0, kin.a, kin.t1, kin.dwell))
@@ -398,6 +402,33 @@ class _Stager:
             return u[:, 0], fac[:, 0], rate[:, 0], None, None
         return u[:, 0], fac[:, 0], rate[:, 0], off[0], force[0] @ self.path["MinvP"].T
 
+    def _shared(self, ta, tm, tb):
+        """:meth:`at` of the stages ``(ta, tm, tb)`` (K,) of consecutive steps (``tb[k] ==
+        ta[k + 1]``) with the shared ends computed once: K + 1 ends and K middles in one
+        call instead of 3 K points, the same values (each point is computed on its own,
+        and these walls have no left limit), in :meth:`at`'s layout."""
+        K = ta.size
+        T = np.empty((2 * K + 1, 1))
+        T[:K, 0] = ta
+        T[K, 0] = tb[-1]
+        T[K + 1:, 0] = tm
+        pts = self.at(T, (False,))
+        out = []
+        for i, a in enumerate(pts):
+            if a is None:
+                out.append(None)
+                continue
+            if i < 3:  # (M, 1, ...) -> (K, 3, ...)
+                a = a[:, 0]
+                st = np.empty((K, 3) + a.shape[1:])
+                st[:, 0], st[:, 1], st[:, 2] = a[:K], a[K + 1:], a[1:K + 1]
+            else:  # (1, M, ...) -> (3, K, ...)
+                a = a[0]
+                st = np.empty((3, K) + a.shape[1:])
+                st[0], st[1], st[2] = a[:K], a[K + 1:], a[1:K + 1]
+            out.append(st)
+        return tuple(out)
+
     def steps(self, ta, tm, tb):
         """The RK4 stage inputs of the steps ``[ta, tb]``: ``u_st``, ``fac_st``,
         ``rate_st``, ``off_st``, ``acc_st`` of shape (K, 3, ...)."""
@@ -413,8 +444,11 @@ class _Stager:
             off_st = np.ascontiguousarray(np.stack([s_[3] for s_ in st], axis=1))
             acc_st = np.ascontiguousarray(np.stack([s_[4] for s_ in st], axis=1))
             return u_st, fac_st, rate_st, off_st, acc_st
-        T = np.stack([ta, tm, tb], axis=1)
-        u, fac, rate, off, force = self.at(T, (False, False, True))
+        if self.shared_ends and ta.size and np.array_equal(ta[1:], tb[:-1]):
+            u, fac, rate, off, force = self._shared(ta, tm, tb)
+        else:
+            T = np.stack([ta, tm, tb], axis=1)
+            u, fac, rate, off, force = self.at(T, (False, False, True))
         if self.path is None:
             return u, fac, rate, np.zeros((1, 3, cm.E)), np.zeros((1, 3, cm.n))
         MT = self.path["MinvP"].T
