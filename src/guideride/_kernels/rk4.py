@@ -627,7 +627,7 @@ import numpy as np
 from numba import njit
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def run(x0, h, U, RATIO, OFF, ACC, RATE, rec_slot, n_rec, zv, vv, uv, bv, k0, off, brk, dk,
         tamp, tw, aext, lag_sig, gate_s):
     X = np.empty((n_rec, {nx}, 1))
@@ -781,11 +781,14 @@ def unrolled(md: Model, rw: Rows):
     >>> d is None or d.endswith("guideride-rk4")
     True
     """
-    src = unrolled_source(md, rw)
-    key = hashlib.sha256(src.encode()).hexdigest()[:20]
-    fn = _UNROLLED.get(key)
+    pattern = (md.n, *(a.tobytes() for a in (rw.ez, rw.zc, rw.ev, rw.vc, rw.vk, rw.eu, rw.uc,
+                                              rw.ib, rw.bc, md.nbrk, md.has_t, md.lag_of,
+                                              md.gate)))
+    fn = _UNROLLED.get(pattern)  # what the source is written from: no need to write it again
     if fn is not None:
         return fn
+    src = unrolled_source(md, rw)
+    key = hashlib.sha256(src.encode()).hexdigest()[:20]
     where = _generated_dir()
     if where is None:
         return None
@@ -800,7 +803,7 @@ def unrolled(md: Model, rw: Rows):
     mod = importlib.util.module_from_spec(spec)
     sys.modules[name] = mod  # numba's cache finds the module of what it loads by name
     spec.loader.exec_module(mod)
-    _UNROLLED[key] = fn = mod.run
+    _UNROLLED[pattern] = fn = mod.run
     return fn
 
 

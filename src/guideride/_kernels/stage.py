@@ -21,7 +21,9 @@ profiles' ``__call__``), so the results are bitwise the same. A wall with a prof
 type that has no compiled form is evaluated by its ``__call__`` instead
 (:func:`compile_wall` returns ``None``).
 
-Unitless float64 kernels (numba, ``cache=True``).
+Unitless float64 kernels (numba, ``cache=True``); :func:`stage_inputs` releases the
+GIL (``nogil``), so that a route computes the next chunk's inputs in a thread while the
+current chunk integrates.
 """
 
 from __future__ import annotations
@@ -176,7 +178,7 @@ def kin_state(t, t0, p0, v0, a, t1, dwell):
     return p, V
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def wall_many(xs, left, kind, par, lo, hi, scaled, scale, S, Z, out):
     """:func:`wall_at` at the stations ``xs`` (M,) [m] into ``out`` (M,), term by term
     (the sum in the same order, so the same values); ``left`` (M,) bool: the left
@@ -214,7 +216,7 @@ def wall_many(xs, left, kind, par, lo, hi, scaled, scale, S, Z, out):
                 out[m] = v if first else out[m] + v
 
 
-@njit(cache=True)
+@njit(cache=True, nogil=True)
 def stage_inputs(T, left_limit, d1, v_ref, sig, nl, t0, p0, v0, a, t1, dwell,
                  snap_t, snap_f, snap_r, wl, wr, path_on, ps, poff, pforce,
                  u, fac, rate, s_cg, off, force):

@@ -18,10 +18,58 @@ import numpy as np
 from .._kernels import route as _k
 from ..errors import ModelError
 
-__all__ = ["TimeGrid", "curving_alignment", "jerk_of", "step_chunk"]
+__all__ = ["TimeGrid", "curving_alignment", "jerk_of", "step_chunk", "prefetched"]
 
 
-def step_chunk(x, g, slots, dwell, stager, args):
+def stage_of(g, stager):
+    """The RK4 stage inputs of the steps ``g[k] -> g[k + 1]`` (``stager.steps`` at their
+    starts, middles and ends), as :func:`step_chunk` computes them."""
+    ta, tb = g[:-1], g[1:]
+    return stager.steps(ta, 0.5 * (ta + tb), tb)
+
+
+def prefetched(chunks, stager, pool):
+    """Yield ``(g, slot, inputs)`` for each chunk of ``chunks`` (:meth:`TimeGrid.chunks`),
+    the next chunk's stage inputs (:func:`stage_of`) being computed on ``pool`` (a thread;
+    the compiled stage inputs release the GIL) while the caller steps the current one.
+
+    The inputs of a chunk depend on its times only, so they are the same values whichever
+    thread computes them.
+
+    Parameters
+    ----------
+    chunks : iterable of (numpy.ndarray, numpy.ndarray)
+        The chunks' times and record slots.
+    stager : object
+        The stage inputs, ``stager.steps(ta, tm, tb)``.
+    pool : concurrent.futures.Executor
+        Where the next chunk's inputs are computed.
+
+    Examples
+    --------
+    >>> from concurrent.futures import ThreadPoolExecutor
+    >>> import numpy as np
+    >>> class Times:
+    ...     def steps(self, ta, tm, tb):
+    ...         return tm
+    >>> with ThreadPoolExecutor(1) as pool:
+    ...     out = [i.tolist() for _, _, i in prefetched([(np.r_[0.0, 1.0], None),
+    ...                                                 (np.r_[1.0, 2.0], None)], Times(), pool)]
+    >>> out
+    [[0.5], [1.5]]
+    """
+    it = iter(chunks)
+    cur = next(it, None)
+    fut = None if cur is None else pool.submit(stage_of, cur[0], stager)
+    while cur is not None:
+        nxt = next(it, None)
+        inputs = fut.result()
+        fut = None if nxt is None else pool.submit(stage_of, nxt[0], stager)
+        yield cur[0], cur[1], inputs
+        cur = nxt
+
+
+def step_chunk(x, g, slots, dwell, stager, args, inputs=None):
     """One chunk of the route's RK4 steps on the compiled kernel.
 
     Parameters
@@ -38,6 +86,8 @@ def step_chunk(x, g, slots, dwell, stager, args):
         The stage inputs, ``stager.steps(ta, tm, tb)``.
     args : tuple
         The compiled model's arguments.
+    inputs : tuple, optional
+        The chunk's stage inputs (:func:`stage_of`) where they were computed already.
 
     Returns
     -------
@@ -67,7 +117,8 @@ def step_chunk(x, g, slots, dwell, stager, args):
     tm = 0.5 * (ta + tb)
     for a, b in dwell:
         h[(ta >= a) & (tb <= b)] = 0.0
-    u_st, fac_st, rate_st, off_st, acc_st = stager.steps(ta, tm, tb)
+    u_st, fac_st, rate_st, off_st, acc_st = (stager.steps(ta, tm, tb) if inputs is None
+                                             else inputs)
     keep = slots >= 0
     n_rec = int(np.sum(keep))
     t_rec = g[keep]

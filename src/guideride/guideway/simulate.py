@@ -56,6 +56,7 @@ import shutil
 import tempfile
 import time as _time
 import weakref
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -68,7 +69,7 @@ from ..model.laws import DeadbandLaw, GuidewheelLaw
 from ..model.table import ELEMENT_NAMES
 from ..vehicle.parameters import G_STANDARD
 from .result import RouteResult
-from .route_grid import TimeGrid, curving_alignment, jerk_of, step_chunk
+from .route_grid import TimeGrid, curving_alignment, jerk_of, prefetched, step_chunk
 from .stream import _Writer
 from .vehicle_model import compile_model, route_model, route_vehicle
 
@@ -219,12 +220,14 @@ def run_route(route, params=None, *, netcdf=None, x0=None, seed=None, walls=None
               + (str(out_path) if netcdf is not None else "no file kept (--netcdf FILE "
                  "keeps the time histories)"),
               progress)
+    # the next chunk's stage inputs are computed in this thread while a chunk integrates
+    pool = ThreadPoolExecutor(1, thread_name_prefix="guideride-stage")
     try:
         nsteps = grid.n_steps
         done = 0
         last_report = _time.perf_counter()
-        for g, sl in grid.chunks(chunk_steps):
-            X, x, tr, n_steps = step_chunk(x, g, sl, dwell_iv, stager, cm.args)
+        for g, sl, inputs in prefetched(grid.chunks(chunk_steps), stager, pool):
+            X, x, tr, n_steps = step_chunk(x, g, sl, dwell_iv, stager, cm.args, inputs)
             if tr.size:
                 _record(cm, stager, kin, d1, tr, X, passengers, ix, route, align, dwell_iv,
                         gw_law, nominal, free, writer, acc)
@@ -235,11 +238,13 @@ def run_route(route, params=None, *, netcdf=None, x0=None, seed=None, walls=None
                 pf, _, _ = kin.state(np.array([g[-1]]))
                 _progress(f"  t = {g[-1]:.4g} / {T:.4g} s, s = {pf[0] - d1:.6g} m "
                           f"({100.0 * done / nsteps:.0f} %)", progress)
+        pool.shutdown()
         res = acc.finish()
         jerk = jerk_of(res["a"], rate, run["jerk_cutoff"])
         comfort, cc_t, cc = _comfort(res["t"], res["a"], passengers)
         writer.finish(jerk, cc_t, cc)
     except BaseException:
+        pool.shutdown(cancel_futures=True)
         writer.abort()
         if tmpdir is not None:
             _remove_tmpdir(tmpdir)
