@@ -25,13 +25,20 @@ The machine these numbers come from is often shared: the load average at the sta
 and the end is printed with them, and the process CPU times (``cpu_us_per_step``)
 beside the wall-clock ones.
 
-Measured on the shared 2-core machine at load 5-7 (defaults: 3 km, 3 runs each,
-alternating; the row kernel, f157fe4 and after, against 796e5a0): median 15.2 s wall =
-5.05 us/step against 6.45, CPU 2.41 us/step against 3.38 (the kernel alone 1.87 against
-2.45); 1168 flops/step, so 0.48 GFLOP/s of CPU time, 10 % of a 2.45 GHz core's scalar
-FMA peak; peak 292 MB; 100 seeds x 3 km on 2 workers 1755 s. Not reached: 1.0 us/step.
+Measured on the shared 2-core machine (defaults: 3 km, 3 runs each, alternating; the
+unrolled kernel, shared step ends and the prefetching thread, 90f3599, against 796e5a0),
+load 3.4 at the start and 7.2 at the end: median 2.97 s wall = **0.99 us/step** (runs
+2.69, 3.04, 2.97 s) against 5.84, CPU 0.80 us/step against 4.05; 1168 flops/step, so
+1.18 GFLOP/s of wall clock, 24 % of a 2.45 GHz core's scalar FMA peak; peak 300 MB.
+The records are the baseline's bit for bit (a 600 m run's NetCDF compared).
+100 seeds x 300 m on 2 workers: 69 s (2.29 us per member-step of wall clock at load
+7); 100 seeds x 3 km on 2 workers: 331 s at load 6.4-6.7 (1.10 us per member-step).
+Earlier (f157fe4, load 5-7): 5.05 us/step wall, 2.41 CPU; 100 seeds x 3 km 1755 s.
 ``kernel_us_per_step`` is the compiled RK4's own time (``simulate._k.rk4``, every
-version has it), ``outside_kernel_us_per_step`` the rest of the run.
+version has it), ``outside_kernel_us_per_step`` the rest of the run. Since the next
+chunk's stage inputs are computed in a thread during the RK4, the process CPU time
+of the kernel's calls (``kernel_cpu_us_per_step``) holds that thread's time too, and
+a loaded machine stretches the kernel's wall clock with it.
 The last line printed is one JSON object with
 ``seconds``, ``simulated_s``, ``steps``, ``us_per_step``, ``flops_per_step``,
 ``peak_mb``, ``baseline_us_per_step`` and the ensemble's ``ensemble_seconds``.

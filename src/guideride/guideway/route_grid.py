@@ -23,7 +23,29 @@ __all__ = ["TimeGrid", "curving_alignment", "jerk_of", "step_chunk", "prefetched
 
 def stage_of(g, stager):
     """The RK4 stage inputs of the steps ``g[k] -> g[k + 1]`` (``stager.steps`` at their
-    starts, middles and ends), as :func:`step_chunk` computes them."""
+    starts, middles and ends), as :func:`step_chunk` computes them.
+
+    Parameters
+    ----------
+    g : numpy.ndarray
+        The chunk's times [s].
+    stager : object
+        The stage inputs, ``stager.steps(ta, tm, tb)``.
+
+    Returns
+    -------
+    tuple
+        What ``stager.steps`` returns.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> class Times:
+    ...     def steps(self, ta, tm, tb):
+    ...         return tm
+    >>> stage_of(np.r_[0.0, 1.0, 3.0], Times()).tolist()
+    [0.5, 2.0]
+    """
     ta, tb = g[:-1], g[1:]
     return stager.steps(ta, 0.5 * (ta + tb), tb)
 
