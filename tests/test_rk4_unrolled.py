@@ -100,3 +100,17 @@ def test_without_a_writable_directory_the_row_kernel_runs(monkeypatch):
 def test_short_chunks_keep_the_row_kernel(monkeypatch):
     monkeypatch.setattr(rk4, "_run_unrolled", lambda *a: pytest.fail("unrolled for 300 steps"))
     route_kernel.rk4(*_case("plain"))
+
+
+def test_a_source_that_cannot_be_written_leaves_nothing_and_the_row_kernel_runs(
+        tmp_path, monkeypatch):
+    rk4._UNROLLED.clear()
+    monkeypatch.setattr(rk4, "_generated_dir", lambda: str(tmp_path))
+
+    def full(src, dst):
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(rk4.os, "replace", full)
+    md = route_kernel.model_of(_case("plain", K=50)[9:])
+    assert rk4.unrolled(md, rk4.rows_of(md)) is None
+    assert list(tmp_path.iterdir()) == []

@@ -761,7 +761,8 @@ def _generated_dir() -> str | None:
 
 def unrolled(md: Model, rw: Rows):
     """The compiled unrolled RK4 (:func:`unrolled_source`) of this model's pattern, or
-    None where it cannot be had (no writable cache directory).
+    None where it cannot be had (no writable cache directory, or its source cannot be
+    written there).
 
     Its source is written once per pattern (named by its hash, temp + rename) into
     :func:`_generated_dir` and imported from there, so that numba caches its
@@ -796,9 +797,14 @@ def unrolled(md: Model, rw: Rows):
     path = os.path.join(where, name + ".py")
     if not os.path.exists(path):  # written once: numba's cache is keyed on its stamp
         fd, tmp = tempfile.mkstemp(dir=where, suffix=".tmp")
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(src)
-        os.replace(tmp, path)
+        try:
+            with os.fdopen(fd, "w", encoding="utf-8") as f:
+                f.write(src)
+            os.replace(tmp, path)
+        except OSError:  # a full disk, say: the row kernel runs instead
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+            return None
     spec = importlib.util.spec_from_file_location(name, path)
     mod = importlib.util.module_from_spec(spec)
     sys.modules[name] = mod  # numba's cache finds the module of what it loads by name
