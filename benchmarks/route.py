@@ -30,6 +30,8 @@ unrolled kernel, shared step ends and the prefetching thread, 90f3599, against 7
 load 3.4 at the start and 7.2 at the end: median 2.97 s wall = **0.99 us/step** (runs
 2.69, 3.04, 2.97 s) against 5.84, CPU 0.80 us/step against 4.05; 1168 flops/step, so
 1.18 GFLOP/s of wall clock, 24 % of a 2.45 GHz core's scalar FMA peak; peak 300 MB.
+Rerun at load 1.9 (fc7f288, ``--ensemble 0``): median 1.70 s = 0.56 us/step wall (runs
+1.70, 1.78, 1.05 s), CPU 0.55, against 2.94 / 2.86: 42 % of the scalar peak.
 The records are the baseline's bit for bit (a 600 m run's NetCDF compared).
 100 seeds x 300 m on 2 workers: 69 s (2.29 us per member-step of wall clock at load
 7); 100 seeds x 3 km on 2 workers: 331 s at load 6.4-6.7 (1.10 us per member-step).
