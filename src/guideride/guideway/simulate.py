@@ -56,6 +56,7 @@ import shutil
 import tempfile
 import time as _time
 import weakref
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 import numpy as np
@@ -68,7 +69,7 @@ from ..model.laws import DeadbandLaw, GuidewheelLaw
 from ..model.table import ELEMENT_NAMES
 from ..vehicle.parameters import G_STANDARD
 from .result import RouteResult
-from .route_grid import TimeGrid, curving_alignment, jerk_of, step_chunk
+from .route_grid import TimeGrid, curving_alignment, jerk_of, prefetched, step_chunk
 from .stream import _Writer
 from .vehicle_model import compile_model, route_model, route_vehicle
 
@@ -219,12 +220,14 @@ def run_route(route, params=None, *, netcdf=None, x0=None, seed=None, walls=None
               + (str(out_path) if netcdf is not None else "no file kept (--netcdf FILE "
                  "keeps the time histories)"),
               progress)
+    # the next chunk's stage inputs are computed in this thread while a chunk integrates
+    pool = ThreadPoolExecutor(1, thread_name_prefix="guideride-stage")
     try:
         nsteps = grid.n_steps
         done = 0
         last_report = _time.perf_counter()
-        for g, sl in grid.chunks(chunk_steps):
-            X, x, tr, n_steps = step_chunk(x, g, sl, dwell_iv, stager, cm.args)
+        for g, sl, inputs in prefetched(grid.chunks(chunk_steps), stager, pool):
+            X, x, tr, n_steps = step_chunk(x, g, sl, dwell_iv, stager, cm.args, inputs)
             if tr.size:
                 _record(cm, stager, kin, d1, tr, X, passengers, ix, route, align, dwell_iv,
                         gw_law, nominal, free, writer, acc)
@@ -235,11 +238,13 @@ def run_route(route, params=None, *, netcdf=None, x0=None, seed=None, walls=None
                 pf, _, _ = kin.state(np.array([g[-1]]))
                 _progress(f"  t = {g[-1]:.4g} / {T:.4g} s, s = {pf[0] - d1:.6g} m "
                           f"({100.0 * done / nsteps:.0f} %)", progress)
+        pool.shutdown()
         res = acc.finish()
         jerk = jerk_of(res["a"], rate, run["jerk_cutoff"])
         comfort, cc_t, cc = _comfort(res["t"], res["a"], passengers)
         writer.finish(jerk, cc_t, cc)
     except BaseException:
+        pool.shutdown(cancel_futures=True)
         writer.abort()
         if tmpdir is not None:
             _remove_tmpdir(tmpdir)
@@ -347,6 +352,10 @@ class _Stager:
         self.K = KS
         self.walls = (KS.compile_wall(wp.left), KS.compile_wall(wp.right))
         self.compiled = all(w is not None for w in self.walls)
+        # walls of roughness and bumps only have no left limit that differs from the
+        # right one: a step's end is then the next step's start, its inputs computed once
+        self.shared_ends = self.compiled and all(
+            bool(np.isin(w[0], (KS.ZERO, KS.SAMPLED, KS.BUMP)).all()) for w in self.walls)
         self._snap = (None, None)
         self.kin_arrays = tuple(np.ascontiguousarray(a, dtype=float) for a in
                                 (kin.t0, kin.p0, kin.v0, kin.a, kin.t1, kin.dwell))
@@ -398,6 +407,33 @@ class _Stager:
             return u[:, 0], fac[:, 0], rate[:, 0], None, None
         return u[:, 0], fac[:, 0], rate[:, 0], off[0], force[0] @ self.path["MinvP"].T
 
+    def _shared(self, ta, tm, tb):
+        """:meth:`at` of the stages ``(ta, tm, tb)`` (K,) of consecutive steps (``tb[k] ==
+        ta[k + 1]``) with the shared ends computed once: K + 1 ends and K middles in one
+        call instead of 3 K points, the same values (each point is computed on its own,
+        and these walls have no left limit), in :meth:`at`'s layout."""
+        K = ta.size
+        T = np.empty((2 * K + 1, 1))
+        T[:K, 0] = ta
+        T[K, 0] = tb[-1]
+        T[K + 1:, 0] = tm
+        pts = self.at(T, (False,))
+        out = []
+        for i, a in enumerate(pts):
+            if a is None:
+                out.append(None)
+                continue
+            if i < 3:  # (M, 1, ...) -> (K, 3, ...)
+                a = a[:, 0]
+                st = np.empty((K, 3) + a.shape[1:])
+                st[:, 0], st[:, 1], st[:, 2] = a[:K], a[K + 1:], a[1:K + 1]
+            else:  # (1, M, ...) -> (3, K, ...)
+                a = a[0]
+                st = np.empty((3, K) + a.shape[1:])
+                st[0], st[1], st[2] = a[:K], a[K + 1:], a[1:K + 1]
+            out.append(st)
+        return tuple(out)
+
     def steps(self, ta, tm, tb):
         """The RK4 stage inputs of the steps ``[ta, tb]``: ``u_st``, ``fac_st``,
         ``rate_st``, ``off_st``, ``acc_st`` of shape (K, 3, ...)."""
@@ -413,8 +449,11 @@ class _Stager:
             off_st = np.ascontiguousarray(np.stack([s_[3] for s_ in st], axis=1))
             acc_st = np.ascontiguousarray(np.stack([s_[4] for s_ in st], axis=1))
             return u_st, fac_st, rate_st, off_st, acc_st
-        T = np.stack([ta, tm, tb], axis=1)
-        u, fac, rate, off, force = self.at(T, (False, False, True))
+        if self.shared_ends and ta.size and np.array_equal(ta[1:], tb[:-1]):
+            u, fac, rate, off, force = self._shared(ta, tm, tb)
+        else:
+            T = np.stack([ta, tm, tb], axis=1)
+            u, fac, rate, off, force = self.at(T, (False, False, True))
         if self.path is None:
             return u, fac, rate, np.zeros((1, 3, cm.E)), np.zeros((1, 3, cm.n))
         MT = self.path["MinvP"].T
