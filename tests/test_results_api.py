@@ -28,6 +28,9 @@ EXCEPTIONS = {
     "guideride.analysis.curve_steady.SteadyState": (
         {"plot"}, "one state of a constant curve: its numbers are the result (route --steady "
                   "prints them); a route's run draws the curve"),
+    "guideride.guideway.ensemble.TableMemberSummary": (
+        {"to_xarray", "plot"}, "one member's summary of a RouteEnsemble (a table layout's "
+                               "route), whose to_xarray and plot hold every member"),
     "guideride.guideway.summary.RouteSummary": (
         {"plot"}, "the summary of a RouteResult, whose plot draws the run"),
     "guideride.analysis.measured.MeasuredSpectrum": (
