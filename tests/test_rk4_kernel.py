@@ -44,10 +44,12 @@ length = "1 m"
 
 
 def test_no_second_rk4_loop_in_the_package():
-    """The classical RK4 update ``k1 + 2 (k2 + k3) + k4`` is written once, in _kernels/rk4.py."""
-    hits = [p.relative_to(SRC).as_posix() for p in SRC.rglob("*.py")
-            if "2.0 * (k2" in p.read_text(encoding="utf-8")]
-    assert hits == ["_kernels/rk4.py"]
+    """The classical RK4 update ``k1 + 2 (k2 + k3) + k4`` is written once, in _kernels/rk4.py,
+    and once more as the template of the unrolled kernel's generated source
+    (_kernels/rk4_unrolled.py, bitwise the same loop: tests/test_rk4_unrolled.py)."""
+    hits = sorted(p.relative_to(SRC).as_posix() for p in SRC.rglob("*.py")
+                  if "2.0 * (k2" in p.read_text(encoding="utf-8"))
+    assert hits == ["_kernels/rk4.py", "_kernels/rk4_unrolled.py"]
     assert not (SRC / "guideway" / "_kernel.py").exists()
 
 

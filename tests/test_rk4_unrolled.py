@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 import guideride as gr
-from guideride._kernels import rk4
+from guideride._kernels import rk4, rk4_unrolled
 from guideride._kernels import route as route_kernel
 from guideride.guideway.simulate import compile_model
 
@@ -55,8 +55,8 @@ def _run(case, monkeypatch, unrolled):
 def test_the_unrolled_kernel_is_the_row_kernel_bitwise(kind, monkeypatch):
     case = _case(kind)
     calls = []
-    real = rk4._run_unrolled
-    monkeypatch.setattr(rk4, "_run_unrolled", lambda *a: calls.append(1) or real(*a))
+    real = rk4.run_unrolled
+    monkeypatch.setattr(rk4, "run_unrolled", lambda *a: calls.append(1) or real(*a))
     X1, x1, st1 = _run(case, monkeypatch, unrolled=True)
     assert calls, "the unrolled kernel was not used"
     X0, x0, st0 = _run(case, monkeypatch, unrolled=False)
@@ -87,8 +87,8 @@ def test_a_non_finite_state_stops_the_unrolled_kernel_where_the_row_kernel_stops
 
 
 def test_without_a_writable_directory_the_row_kernel_runs(monkeypatch):
-    rk4._UNROLLED.clear()
-    monkeypatch.setattr(rk4, "_generated_dir", lambda: None)
+    rk4_unrolled.UNROLLED.clear()
+    monkeypatch.setattr(rk4_unrolled, "_generated_dir", lambda: None)
     case = _case("plain", K=50)
     assert rk4.unrolled(route_kernel.model_of(case[9:]),
                         rk4.rows_of(route_kernel.model_of(case[9:]))) is None
@@ -98,19 +98,19 @@ def test_without_a_writable_directory_the_row_kernel_runs(monkeypatch):
 
 
 def test_short_chunks_keep_the_row_kernel(monkeypatch):
-    monkeypatch.setattr(rk4, "_run_unrolled", lambda *a: pytest.fail("unrolled for 300 steps"))
+    monkeypatch.setattr(rk4, "run_unrolled", lambda *a: pytest.fail("unrolled for 300 steps"))
     route_kernel.rk4(*_case("plain"))
 
 
 def test_a_source_that_cannot_be_written_leaves_nothing_and_the_row_kernel_runs(
         tmp_path, monkeypatch):
-    rk4._UNROLLED.clear()
-    monkeypatch.setattr(rk4, "_generated_dir", lambda: str(tmp_path))
+    rk4_unrolled.UNROLLED.clear()
+    monkeypatch.setattr(rk4_unrolled, "_generated_dir", lambda: str(tmp_path))
 
     def full(src, dst):
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(rk4.os, "replace", full)
+    monkeypatch.setattr(rk4_unrolled.os, "replace", full)
     md = route_kernel.model_of(_case("plain", K=50)[9:])
     assert rk4.unrolled(md, rk4.rows_of(md)) is None
     assert list(tmp_path.iterdir()) == []
